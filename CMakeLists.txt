@@ -38,7 +38,7 @@ endif()
 file(GLOB_RECURSE HYBRIDSPH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM HYBRIDSPH_SOURCES ${PROJECT_SOURCE_DIR}/src/main.cpp)
 add_library(hybridsph_core STATIC ${HYBRIDSPH_SOURCES})
-target_include_directories(hybridsph_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(hybridsph_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hybridsph_core PUBLIC HYBRIDSPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hybridsph_core
   PUBLIC MPI::MPI_CXX Eigen3::Eigen yaml-cpp PkgConfig::HDF5 hybridsph_metis

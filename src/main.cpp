@@ -78,7 +78,7 @@ void print_resolved(const hybridsph::Case& c) {
   const auto r = hybridsph::resolve(c);
   std::printf("case %s (%s): valid\n", c.name.c_str(), c.source.c_str());
   std::printf("  dimension %d, method %s, kernel %s with support %.4g m (%.3g dx)\n", c.dimension,
-              hybridsph::to_string(c.method.kind), hybridsph::to_string(c.kernel.kind), r.support,
+              c.method.type.c_str(), hybridsph::to_string(c.kernel.kind), r.support,
               c.kernel.support);
   std::printf("  particles: %lld fluid (%.6g kg), %lld wall\n", static_cast<long long>(r.n_fluid),
               r.fluid_mass, static_cast<long long>(r.n_wall));

@@ -1,6 +1,7 @@
 #include "hybridsph/scene.hpp"
 
 #include "hybridsph/kernel.hpp"
+#include "methods/method.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -126,7 +127,7 @@ double lattice_kernel_sum(LatticeKind lattice, KernelKind kind, double support_o
 
 LatticeKind fluid_lattice(const Case& c) {
   if (c.lattice) return *c.lattice;
-  return c.method.kind == MethodKind::Hybrid ? LatticeKind::ClosePacked : LatticeKind::Cubic;
+  return c.method.room->default_lattice();
 }
 
 double lattice_kernel_sum(int dim, LatticeKind lattice, KernelKind kind, double support_over_dx) {
@@ -210,31 +211,9 @@ Resolved resolve(const Case& c) {
     for (double vk : block.velocity) v2 += vk * vk;
     v0 = std::max(v0, std::sqrt(v2));
   }
-  const double v_free_fall = std::sqrt(2.0 * gravity_norm(c) * r.fluid_height);
-  const auto& m = c.method;
-  double v_ref_set = 0.0, c0_set = 0.0;
-  if (m.kind == MethodKind::Wcsph || m.kind == MethodKind::Pcisph) {
-    v_ref_set = m.wcsph.v_ref;
-    c0_set = m.wcsph.c0;
-  } else if (m.kind == MethodKind::Hybrid) {
-    v_ref_set = m.hybrid.v_ref;
-    c0_set = m.hybrid.c0;
-  }
-  r.v_ref = v_ref_set > 0 ? v_ref_set : std::max(v0, v_free_fall);
-  if (m.kind == MethodKind::Gas) {
-    double cmax = 0.0;  // largest initial sound speed sqrt(gamma p / rho)
-    for (const auto& block : c.fluid) {
-      const double rho = block.density.value_or(c.material.rho0);
-      cmax = std::max(cmax, std::sqrt(m.gas.gamma * block.pressure.value_or(0.0) / rho));
-    }
-    r.c0 = cmax;
-  } else if (c0_set > 0) {
-    r.c0 = c0_set;
-  } else if (m.kind == MethodKind::Hybrid) {
-    r.c0 = r.v_ref / std::sqrt(m.hybrid.eta);  // the compressibility rate sets the stiffness
-  } else {
-    r.c0 = 10.0 * r.v_ref;  // Mach 0.1: density variations ~1 % (Monaghan 1994)
-  }
+  r.initial_speed = v0;
+  r.free_fall_speed = std::sqrt(2.0 * gravity_norm(c) * r.fluid_height);
+  c.method.room->resolve(c, r);  // v_ref and c0: the method's defaults
   r.cfl = !c.time.dt.has_value();
   if (r.cfl) {
     r.dt = r.c0 + v0 > 0 ? c.time.cfl * r.smoothing / (r.c0 + v0) : 0.0;

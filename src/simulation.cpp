@@ -6,15 +6,16 @@
 #include "hybridsph/kernel.hpp"
 #include "hybridsph/neighbours.hpp"
 #include "hybridsph/output.hpp"
-#include "hybridsph/pipeline.hpp"
 #include "hybridsph/report.hpp"
 #include "hybridsph/scene.hpp"
 #include "hybridsph/timers.hpp"
+#include "methods/registry.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string_view>
 
 namespace hybridsph {
@@ -53,6 +54,17 @@ Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
   d.max_density_error = max_err;
   return d;
 }
+
+/// Everything the step loop carries from one step to the next: with the particles and the
+/// phases' own state, what a checkpoint must hold to continue.
+struct LoopState {
+  double time = 0.0;
+  std::int64_t step = 0;
+  double next_output = 0.0;  ///< simulated time of the next snapshot
+  double max_density_error = 0.0;
+  std::optional<Diagnostics> first;  ///< the state at t = 0 (drifts are measured against it)
+  Diagnostics last{};
+};
 
 template <int D>
 class Simulation {
@@ -102,22 +114,27 @@ class Simulation {
 
     if (options_.progress) print_header();
     const double wall0 = MPI_Wtime();
-    double time = 0.0;
-    std::int64_t step = 0;
-    double next_output = 0.0;
     double last_progress = wall0;
-    double max_density_error = 0.0;
-    Diagnostics first{};
-    bool have_first = false;
-    std::int64_t steps_since_output = 0;
+    LoopState& st = state_;
     const double t_end = case_.time.end;
     const double eps_t = 1e-12 * t_end;
+    auto run_hook = [&](Hook hook, StepContext<D>& ctx) {
+      for (std::size_t k = 0; k < phases_.size(); ++k) {
+        if (phases_[k]->hook() != hook) continue;
+        timers_.time(t_phase[k], [&] { phases_[k]->run(ctx); });
+        const FieldSet refresh = phases_[k]->refresh_after();
+        if (!refresh.empty()) timers_.time(t_refresh, [&] { halo_->refresh(particles_, refresh); });
+      }
+    };
+    const bool post_integrate = std::any_of(phases_.begin(), phases_.end(), [](const auto& phase) {
+      return phase->hook() == Hook::PostIntegrate;
+    });
 
     for (;;) {
       timers_.time(t_migrate, [&] {
-        if (step > 0 && step % kBalanceInterval == 0) rebalance();
+        if (st.step > 0 && st.step % kBalanceInterval == 0) rebalance();
         halo_->migrate(particles_);
-        if (step % kSortInterval == 0) sort_by_cell();
+        if (st.step % kSortInterval == 0) sort_by_cell();
       });
       timers_.time(t_halo, [&] { halo_->build(particles_, ghost_fields_); });
       timers_.time(t_neigh, [&] { neighbours_.build(particles_, grid_, kernel_); });
@@ -129,10 +146,13 @@ class Simulation {
       timers_.time(t_int, [&] {
         // The steps left to t_end share the remaining time evenly, so the run never ends on a
         // sliver of a step (PCISPH's pressure scales like 1/dt^2).
-        const double remaining = t_end - time;
+        const double remaining = t_end - st.time;
         dt = time_step();
         if (remaining > 0) dt = remaining / std::ceil(remaining / dt * (1.0 - 1e-12));
       });
+      // The final evaluation: the state at t_end is evaluated for output, no step follows.
+      const bool last =
+          st.time + eps_t >= t_end || (case_.time.max_steps > 0 && st.step >= case_.time.max_steps);
 
       for (std::size_t i = 0; i < particles_.n_local; ++i) particles_.a[i].setZero();
       if (particles_.has(Field::EnergyRate))
@@ -144,61 +164,62 @@ class Simulation {
           comm_,
           [&](FieldSet f) { timers_.time(t_refresh, [&] { halo_->refresh(particles_, f); }); },
           dt,
-          time,
-          step,
+          st.time,
+          st.step,
+          !last,
           {}};
       // gas: Phase::prepare once, on the first step's halo and neighbours (initial u).
-      if (step == 0)
+      if (st.step == 0)
         for (std::size_t k = 0; k < phases_.size(); ++k)
           timers_.time(t_phase[k], [&] { phases_[k]->prepare(ctx); });
-      for (std::size_t k = 0; k < phases_.size(); ++k) {
-        timers_.time(t_phase[k], [&] { phases_[k]->run(ctx); });
-        const FieldSet refresh = phases_[k]->refresh_after();
-        if (!refresh.empty()) timers_.time(t_refresh, [&] { halo_->refresh(particles_, refresh); });
-      }
-      counters_.add(comm_, ctx.counters);
+      run_hook(Hook::PreForce, ctx);
+      run_hook(Hook::Force, ctx);
+      run_hook(Hook::PressureSolve, ctx);
 
       // Diagnostics of the state the phases just evaluated (positions of this step).
       Diagnostics diag;
       timers_.time(t_diag, [&] { diag = diagnose(comm_, particles_, case_, phases_); });
-      if (!have_first) {
-        first = diag;
-        have_first = true;
-      }
-      max_density_error = std::max(max_density_error, diag.max_density_error);
-      last_ = diag;
+      if (!st.first) st.first = diag;
+      st.max_density_error = std::max(st.max_density_error, diag.max_density_error);
+      st.last = diag;
 
-      if (time + eps_t >= next_output || time + eps_t >= t_end ||
-          (case_.time.max_steps > 0 && step >= case_.time.max_steps)) {
+      if (st.time + eps_t >= st.next_output || last) {
         timers_.time(t_out, [&] {
           if (particles_.has(Field::Neighbours))
             for (std::size_t i = 0; i < particles_.n_local; ++i)
               particles_.neighbours[i] = static_cast<double>(neighbours_.count(i));
-          write_output(time, step);
+          write_output(st.time, st.step);
         });
-        next_output = case_.output.interval > 0 ? next_output + case_.output.interval : t_end;
-        while (case_.output.interval > 0 && next_output <= time + eps_t)
-          next_output += case_.output.interval;
-        steps_since_output = 0;
+        st.next_output = case_.output.interval > 0 ? st.next_output + case_.output.interval : t_end;
+        while (case_.output.interval > 0 && st.next_output <= st.time + eps_t)
+          st.next_output += case_.output.interval;
       }
-      if (time + eps_t >= t_end || (case_.time.max_steps > 0 && step >= case_.time.max_steps))
+      if (last) {
+        counters_.add(comm_, ctx.counters);
         break;
+      }
 
       timers_.time(t_int, [&] { integrate(dt); });
-      time += dt;
-      ++step;
-      ++steps_since_output;
+      if (post_integrate) {
+        timers_.time(t_refresh, [&] {
+          halo_->refresh(particles_, {Field::Position, Field::Velocity});
+        });
+        run_hook(Hook::PostIntegrate, ctx);
+      }
+      counters_.add(comm_, ctx.counters);
+      st.time += dt;
+      ++st.step;
 
       if (options_.progress && rank_ == 0) {
         const double now = MPI_Wtime();
         if (now - last_progress >= 1.0) {
           last_progress = now;
-          print_progress(step, time, dt, now - wall0);
+          print_progress(st.step, st.time, dt, now - wall0);
         }
       }
     }
     const double wall = MPI_Wtime() - wall0;
-    RunReport report = make_report(step, time, wall, first, max_density_error);
+    RunReport report = make_report(st.step, st.time, wall, *st.first, st.max_density_error);
     write_summary(comm_, options_.output_dir / "summary.json", report);
     if (rank_ == 0 && options_.progress) print_report(stdout, report);
     return 0;
@@ -276,8 +297,9 @@ class Simulation {
     for (std::size_t i = 0; i < particles_.n_local; ++i) {
       if (particles_.kind[i] != Kind::Wall) continue;
       double sum = w0;  // the volume needs only positions: masses can change in place
-      for (std::size_t k = neighbours_.offset(i); k < neighbours_.offset(i + 1); ++k)
-        if (particles_.kind[neighbours_.index(k)] == Kind::Wall) sum += neighbours_.w(k);
+      neighbours_.for_each(i, [&](std::uint32_t j, std::size_t k) {
+        if (particles_.kind[j] == Kind::Wall) sum += neighbours_.w(k);
+      });
       particles_.m[i] = case_.material.rho0 / sum;
     }
     particles_.drop_ghosts();
@@ -372,8 +394,8 @@ class Simulation {
   void print_header() const {
     if (rank_ != 0) return;
     std::printf("hybridsph %s: %s, %dD, method %s, %d rank%s (%s)\n", HYBRIDSPH_VERSION,
-                case_.name.c_str(), D, to_string(case_.method.kind), nranks_,
-                nranks_ > 1 ? "s" : "", decomposition_.description().c_str());
+                case_.name.c_str(), D, case_.method.type.c_str(), nranks_, nranks_ > 1 ? "s" : "",
+                decomposition_.description().c_str());
     std::printf(
         "  particles: %lld fluid, %lld wall; support %.4g m, ~%.0f neighbours; c0 %.4g "
         "m/s; dt %s%.3g s\n",
@@ -400,7 +422,7 @@ class Simulation {
                         double max_density_error) const {
     RunReport r;
     r.case_name = case_.name;
-    r.method = to_string(case_.method.kind);
+    r.method = case_.method.type;
     r.dimension = D;
     r.ranks = nranks_;
     r.steps = steps;
@@ -421,7 +443,7 @@ class Simulation {
                          (rebalances_ > 1 ? "s" : "") + " to balance";
     r.counters = counters_.series();
     r.first = first;
-    r.last = last_;
+    r.last = state_.last;
     r.max_density_error = max_density_error;
     r.snapshots = static_cast<int>(snapshots_.size());
     r.resolved = resolved_;
@@ -445,7 +467,7 @@ class Simulation {
   NeighbourList<D> neighbours_;
   Timers timers_;
   std::vector<SnapshotInfo> snapshots_;
-  Diagnostics last_{};
+  LoopState state_;
   StepCounters counters_;
   double pairs_ = 0.0;
 };

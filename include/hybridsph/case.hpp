@@ -4,9 +4,12 @@
 // Case and never the YAML tree, so every check on user input lives in src/case.cpp.
 #pragma once
 
+#include "hybridsph/kernel.hpp"
+
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -31,12 +34,9 @@ class CaseError : public std::runtime_error {
   int line_;
 };
 
-enum class KernelKind { Cubic, Quintic, WendlandC2 };
-enum class MethodKind { Wcsph, Pcisph, Hybrid, Gas };
 /// How fluid blocks are filled: a square/cubic lattice of spacing dx, or the close-packed one
 /// (hexagonal in 2D, FCC in 3D) of the same number density, one particle per dx^D.
 enum class LatticeKind { Cubic, ClosePacked };
-enum class GasFlavour { Classical, Hybrid };  ///< method.gas: which reading of the gas equations.
 
 struct Box {
   Real3 lo{0, 0, 0};
@@ -71,45 +71,21 @@ struct Material {
   double viscosity = 0.0;  ///< kinematic viscosity nu [m^2/s]
 };
 
-struct WcsphParams {
-  double c0 = 0.0;     ///< speed of sound; 0: c0 = 10 * v_ref (v_ref below)
-  double gamma = 7.0;  ///< Tait exponent
-  double v_ref = 0.0;  ///< reference speed; 0: sqrt(2 g H) from gravity and fluid height
-  bool clamp_negative_pressure = true;
-};
+class MethodRoom;
+struct MethodParams;
 
-struct PcisphParams {
-  double density_error = 0.01;  ///< target max |rho - rho0| / rho0
-  int min_iterations = 3;
-  int max_iterations = 50;
-};
-
-struct HybridParams {
-  double eps = 0.6;    ///< asymptotic factor (paper eq. 10)
-  double zeta = 1.25;  ///< depth factor
-  double alpha = 1.0;  ///< dispersion coefficient
-  double eta = 0.01;   ///< compressibility rate
-  double beta1 = 1.5;  ///< Newmark interpolation parameter (eq. 19)
-  double c0 = 0.0;     ///< 0: c0 = v_ref / sqrt(eta)
-  double v_ref = 0.0;  ///< 0: sqrt(2 g H)
-  bool clamp = true;   ///< Algorithm 1 on/off
-};
-
-struct GasParams {
-  GasFlavour flavour = GasFlavour::Classical;
-  double gamma = 1.4;
-  double av_alpha = 1.0;  ///< Monaghan artificial viscosity
-  double av_beta = 2.0;
-  bool av_switch = false;     ///< Morris & Monaghan 1997 switch (not implemented: refused)
-  double conductivity = 1.0;  ///< artificial conductivity coefficient (0: off)
-};
-
+/// The method a case names: its room (src/methods/<type>/, found in the registry) and the
+/// parameters the room read from the case's method map.
 struct Method {
-  MethodKind kind = MethodKind::Wcsph;
-  WcsphParams wcsph;
-  PcisphParams pcisph;
-  HybridParams hybrid;
-  GasParams gas;
+  std::string type;
+  const MethodRoom* room = nullptr;
+  std::shared_ptr<const MethodParams> params;
+  /// The room's parameter struct (e.g. c.method.get<HybridParams>()); throws std::bad_cast for
+  /// another method's.
+  template <class P>
+  const P& get() const {
+    return dynamic_cast<const P&>(*params);
+  }
 };
 
 struct Kernel {
@@ -176,8 +152,5 @@ Case parse_case(const std::string& path, const std::vector<std::string>& overrid
 /// Same, from YAML text (tests); `source` names it in messages.
 Case parse_case_text(const std::string& yaml, const std::string& source,
                      const std::vector<std::string>& overrides = {});
-
-const char* to_string(KernelKind k);
-const char* to_string(MethodKind m);
 
 }  // namespace hybridsph

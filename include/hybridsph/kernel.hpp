@@ -6,13 +6,26 @@
 // that its integral over space is 1 (pinned by KernelTest.Normalisation).
 #pragma once
 
-#include "hybridsph/case.hpp"
 #include "hybridsph/vec.hpp"
 
 #include <cmath>
 #include <numbers>
 
 namespace hybridsph {
+
+enum class KernelKind { Cubic, Quintic, WendlandC2 };
+
+inline const char* to_string(KernelKind k) {
+  switch (k) {
+    case KernelKind::Cubic:
+      return "cubic";
+    case KernelKind::Quintic:
+      return "quintic";
+    case KernelKind::WendlandC2:
+      return "wendland_c2";
+  }
+  return "?";
+}
 
 template <int D>
 class SmoothingKernel {

@@ -34,6 +34,14 @@ class NeighbourList {
   double w(std::size_t k) const { return w_[k]; }
   double g(std::size_t k) const { return g_[k]; }
 
+  /// Calls f(j, k) for every pair k of particle i (neighbour j), in list order: the one pair
+  /// loop of the code, so that sums keep the order the determinism rule needs.
+  template <class F>
+  void for_each(std::size_t i, F&& f) const {
+    const std::size_t end = offsets_[i + 1];
+    for (std::size_t k = offsets_[i]; k < end; ++k) f(index_[k], k);
+  }
+
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
   std::size_t total_pairs() const { return index_.size(); }

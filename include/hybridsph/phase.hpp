@@ -1,7 +1,8 @@
 // A phase is one unit of the step pipeline (pressure, clamp, density, viscosity, body force).
 // It declares its contract: the fields it needs on ghosts, the fields it writes, and which of
-// them must be refreshed on ghosts before a later phase reads them. The stepper builds the
-// list of phases from the case; an effect the case does not name has no phase at all.
+// them must be refreshed on ghosts before a later phase reads them, and the hook of the step it
+// subscribes to. The method's room builds the list of phases from the case; an effect the case
+// does not name has no phase at all.
 #pragma once
 
 #include "hybridsph/kernel.hpp"
@@ -18,6 +19,30 @@
 #include <vector>
 
 namespace hybridsph {
+
+/// The points of a step a phase subscribes to, called in this order (phases of one hook in the
+/// order the method built them):
+///   neighbour search -> PreForce -> Force -> PressureSolve -> integrate -> PostIntegrate
+enum class Hook {
+  PreForce,       ///< positions fresh, no force yet (DFSPH's divergence-free solve on v)
+  Force,          ///< pressure, clamp, density, viscosity, body forces
+  PressureSolve,  ///< every other force known (PCISPH's and DFSPH's predictor-correctors)
+  PostIntegrate,  ///< positions and velocities moved; ghosts refreshed first (position-based)
+};
+
+inline const char* to_string(Hook h) {
+  switch (h) {
+    case Hook::PreForce:
+      return "pre-force";
+    case Hook::Force:
+      return "force";
+    case Hook::PressureSolve:
+      return "pressure-solve";
+    case Hook::PostIntegrate:
+      return "post-integrate";
+  }
+  return "?";
+}
 
 /// Per-step counters a phase may publish (summed or maxed over ranks by the stepper).
 struct PhaseCounters {
@@ -37,6 +62,9 @@ struct StepContext {
   double dt = 0.0;  ///< the step about to be taken (known before the phases run)
   double time = 0.0;
   std::int64_t step = 0;
+  /// False in the final evaluation of a run: the state is evaluated for output and diagnostics
+  /// and no step follows (a predictor-corrector has nothing to predict).
+  bool step_follows = true;
   PhaseCounters counters;
 };
 
@@ -45,6 +73,8 @@ class Phase {
  public:
   virtual ~Phase() = default;
   virtual std::string name() const = 0;
+  /// The point of the step it runs at.
+  virtual Hook hook() const { return Hook::Force; }
   /// Fields this phase reads on neighbours (ghosts must carry them).
   virtual FieldSet reads() const { return {}; }
   /// Optional fields this phase needs allocated (reads or writes).

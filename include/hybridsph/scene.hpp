@@ -19,6 +19,8 @@ struct Resolved {
   double smoothing = 0.0;          ///< classical smoothing length h (H/2, or H/3 for quintic)
   double expected_neighbours = 0;  ///< lattice neighbours within H of an interior particle
   double fluid_height = 0.0;       ///< extent of the fluid along gravity [m]
+  double initial_speed = 0.0;      ///< fastest initial fluid block [m/s]
+  double free_fall_speed = 0.0;    ///< sqrt(2 g H) from gravity and the fluid height [m/s]
   double v_ref = 0.0;              ///< reference speed [m/s]
   double c0 = 0.0;                 ///< speed of sound [m/s] (liquid methods)
   double dt = 0.0;                 ///< fixed dt, or the CFL dt of the fluid at rest

@@ -13,6 +13,7 @@
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
+#include "methods/hybrid/method.hpp"
 #include "support/run_support.hpp"
 
 #include <gtest/gtest.h>
@@ -43,7 +44,7 @@ TEST(HybridTankTest, HydrostaticAtRest) {
   const auto dir = run_in_temp_dir(c, "hybrid_tank");
   ASSERT_FALSE(dir.empty());
   if (rank == 0) {
-    const double eta = c.method.hybrid.eta, rho0 = c.material.rho0, g = 9.81;
+    const double eta = c.method.get<HybridParams>().eta, rho0 = c.material.rho0, g = 9.81;
     const double support = c.kernel.support * c.dx;
     const auto snap = read_snapshot(dir / snapshot_name(2), "fluid");
     const auto& x = snap.field("position");

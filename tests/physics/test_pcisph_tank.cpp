@@ -15,6 +15,7 @@
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
+#include "methods/pcisph/method.hpp"
 
 #include "support/run_support.hpp"
 
@@ -82,7 +83,7 @@ TEST(PcisphTankTest, HydrostaticAtRest) {
     const double steps = json_number(json, "", "steps");
     EXPECT_LT(err_max, kTarget) << "a step missed the PCISPH density-error target";
     EXPECT_LT(actual, kTarget) << "the density of a stepped state exceeded the target";
-    EXPECT_GE(it_mean, c.method.pcisph.min_iterations);
+    EXPECT_GE(it_mean, c.method.get<PcisphParams>().min_iterations);
 
     // Containment at every snapshot; bottom pressure at the last one.
     bool inside = true;

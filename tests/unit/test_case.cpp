@@ -13,6 +13,11 @@
 #include <vector>
 
 #include "hybridsph/case.hpp"
+#include "methods/gas/method.hpp"
+#include "methods/hybrid/method.hpp"
+#include "methods/pcisph/method.hpp"
+#include "methods/registry.hpp"
+#include "methods/wcsph/method.hpp"
 
 namespace hybridsph {
 namespace {
@@ -136,8 +141,8 @@ TEST(CaseParse, GoodCaseReadsEveryEntry) {
   EXPECT_DOUBLE_EQ(c.material.rho0, 1000);
   EXPECT_DOUBLE_EQ(c.material.viscosity, 1e-6);
 
-  EXPECT_EQ(c.method.kind, MethodKind::Hybrid);
-  const HybridParams& h = c.method.hybrid;
+  EXPECT_EQ(c.method.type, "hybrid");
+  const HybridParams& h = c.method.get<HybridParams>();
   EXPECT_DOUBLE_EQ(h.eps, 0.6);
   EXPECT_DOUBLE_EQ(h.zeta, 1.0);
   EXPECT_DOUBLE_EQ(h.alpha, 1.5);
@@ -179,9 +184,9 @@ TEST(CaseParse, MinimalCaseGetsDefaults) {
   EXPECT_FALSE(c.walls.any());
   EXPECT_EQ(c.walls.layers, 3);
   EXPECT_DOUBLE_EQ(c.material.rho0, 1000);
-  EXPECT_EQ(c.method.kind, MethodKind::Wcsph);
-  EXPECT_DOUBLE_EQ(c.method.wcsph.gamma, 7.0);
-  EXPECT_TRUE(c.method.wcsph.clamp_negative_pressure);
+  EXPECT_EQ(c.method.type, "wcsph");
+  EXPECT_DOUBLE_EQ(c.method.get<WcsphParams>().gamma, 7.0);
+  EXPECT_TRUE(c.method.get<WcsphParams>().clamp_negative_pressure);
   EXPECT_FALSE(c.time.dt.has_value());
   EXPECT_DOUBLE_EQ(c.time.cfl, 0.25);
   EXPECT_EQ(c.time.max_steps, 0);
@@ -205,30 +210,30 @@ TEST(CaseParse, MethodParametersOfEachType) {
                                 "{type: wcsph, c0: 30, gamma: 1, v_ref: 3, "
                                 "clamp_negative_pressure: false}"),
                            "w.yaml");
-  EXPECT_DOUBLE_EQ(w.method.wcsph.c0, 30);
-  EXPECT_DOUBLE_EQ(w.method.wcsph.gamma, 1);
-  EXPECT_DOUBLE_EQ(w.method.wcsph.v_ref, 3);
-  EXPECT_FALSE(w.method.wcsph.clamp_negative_pressure);
+  EXPECT_DOUBLE_EQ(w.method.get<WcsphParams>().c0, 30);
+  EXPECT_DOUBLE_EQ(w.method.get<WcsphParams>().gamma, 1);
+  EXPECT_DOUBLE_EQ(w.method.get<WcsphParams>().v_ref, 3);
+  EXPECT_FALSE(w.method.get<WcsphParams>().clamp_negative_pressure);
 
   Case p = parse_case_text(with(kMinimal, "{type: wcsph}",
                                 "{type: pcisph, density_error: 0.001, min_iterations: 2, "
                                 "max_iterations: 2}"),
                            "p.yaml");
-  EXPECT_EQ(p.method.kind, MethodKind::Pcisph);
-  EXPECT_DOUBLE_EQ(p.method.pcisph.density_error, 0.001);
-  EXPECT_EQ(p.method.pcisph.min_iterations, 2);
-  EXPECT_EQ(p.method.pcisph.max_iterations, 2);
+  EXPECT_EQ(p.method.type, "pcisph");
+  EXPECT_DOUBLE_EQ(p.method.get<PcisphParams>().density_error, 0.001);
+  EXPECT_EQ(p.method.get<PcisphParams>().min_iterations, 2);
+  EXPECT_EQ(p.method.get<PcisphParams>().max_iterations, 2);
 
   Case g = parse_case_text(with(kMinimal, "{type: wcsph}",
                                 "{type: gas, flavour: hybrid, gamma: 1.4, av_alpha: 0.5, "
                                 "av_beta: 1, av_switch: no, conductivity: 0}"),
                            "g.yaml");
-  EXPECT_EQ(g.method.kind, MethodKind::Gas);
-  EXPECT_EQ(g.method.gas.flavour, GasFlavour::Hybrid);
-  EXPECT_DOUBLE_EQ(g.method.gas.av_alpha, 0.5);
-  EXPECT_DOUBLE_EQ(g.method.gas.av_beta, 1);
-  EXPECT_FALSE(g.method.gas.av_switch);
-  EXPECT_DOUBLE_EQ(g.method.gas.conductivity, 0);
+  EXPECT_EQ(g.method.type, "gas");
+  EXPECT_EQ(g.method.get<GasParams>().flavour, GasFlavour::Hybrid);
+  EXPECT_DOUBLE_EQ(g.method.get<GasParams>().av_alpha, 0.5);
+  EXPECT_DOUBLE_EQ(g.method.get<GasParams>().av_beta, 1);
+  EXPECT_FALSE(g.method.get<GasParams>().av_switch);
+  EXPECT_DOUBLE_EQ(g.method.get<GasParams>().conductivity, 0);
 }
 
 TEST(CaseParse, PeriodicAxesAndThreeDimensions) {
@@ -600,7 +605,7 @@ TEST(CaseOverrides, ReplaceAddAndAppend) {
 TEST(CaseOverrides, CreateMissingSectionsAndSwitchMethod) {
   Case c = parse_case_text(kMinimal, "m.yaml",
                            {"method.type=pcisph", "effects.gravity=[-1]", "walls.sides=[x-]"});
-  EXPECT_EQ(c.method.kind, MethodKind::Pcisph);
+  EXPECT_EQ(c.method.type, "pcisph");
   EXPECT_EQ(*c.effects.gravity, (Real3{-1, 0, 0}));
   EXPECT_TRUE(c.walls.sides[0]);
   // A later override wins.
@@ -686,7 +691,7 @@ TEST(CaseWarnings, HybridParametersOutsideStableRange) {
   EXPECT_NE(c.warnings[2].find("method.alpha: 0.5"), std::string::npos) << c.warnings[2];
   EXPECT_NE(c.warnings[2].find("in [0.8, 2.25]"), std::string::npos) << c.warnings[2];
   // The values are kept as given.
-  EXPECT_DOUBLE_EQ(c.method.hybrid.eps, 0.2);
+  EXPECT_DOUBLE_EQ(c.method.get<HybridParams>().eps, 0.2);
   // Stable-range edges are fine; a warning from --set names the override.
   Case edges = parse_case_text(kGood, "case.yaml",
                                {"method.eps=0.3", "method.zeta=2.0", "method.alpha=0.8"});
@@ -703,10 +708,6 @@ TEST(CaseNames, ToString) {
   EXPECT_STREQ(to_string(KernelKind::Cubic), "cubic");
   EXPECT_STREQ(to_string(KernelKind::Quintic), "quintic");
   EXPECT_STREQ(to_string(KernelKind::WendlandC2), "wendland_c2");
-  EXPECT_STREQ(to_string(MethodKind::Wcsph), "wcsph");
-  EXPECT_STREQ(to_string(MethodKind::Pcisph), "pcisph");
-  EXPECT_STREQ(to_string(MethodKind::Hybrid), "hybrid");
-  EXPECT_STREQ(to_string(MethodKind::Gas), "gas");
 }
 
 // --- the documentation's examples parse ----------------------------------------------------------
@@ -734,6 +735,40 @@ TEST(CaseDocs, ExamplesInCaseFileReferenceParse) {
     });
   }
   EXPECT_GE(found, 1);
+}
+
+// --- the method registry -------------------------------------------------------------------------
+
+TEST(MethodRegistry, UnknownMethodIsRefusedWithTheKnownOnes) {
+  const std::string yaml = with(kMinimal, "{type: wcsph}", "{type: sph}");
+  CaseError e = error_of(yaml);
+  EXPECT_EQ(e.key(), "method.type");
+  EXPECT_EQ(e.line(), line_of(yaml, "method:"));
+  const std::string what = e.what();
+  EXPECT_NE(what.find("got 'sph'"), std::string::npos) << what;
+  // Every registered method is offered, so a new room is listed without touching the schema.
+  for (const auto& name : method_names())
+    EXPECT_NE(what.find(name), std::string::npos) << name << " missing from: " << what;
+}
+
+TEST(MethodRegistry, EachRoomIsFoundByItsNameAndReadsItsOwnParameters) {
+  std::vector<std::string> seen;
+  for (const MethodRoom* room : methods()) {
+    const std::string name = room->name();
+    EXPECT_EQ(find_method(name), room);
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), name), 0) << name << " registered twice";
+    seen.push_back(name);
+    const auto keys = room->keys();
+    EXPECT_EQ(std::count(keys.begin(), keys.end(), "type"), 0) << name;
+    // The method's defaults parse and resolve (its room supplies v_ref and c0).
+    // (a gas needs a positive pressure in its fluid block)
+    const std::string yaml = with(with(kMinimal, "{type: wcsph}", "{type: " + name + "}"),
+                                  "hi: [0.5]}}", "hi: [0.5]}, pressure: 1}");
+    const Case c = parse_case_text(yaml, name + ".yaml");
+    EXPECT_EQ(c.method.room, room);
+    EXPECT_EQ(c.method.type, name);
+  }
+  EXPECT_EQ(find_method("sph"), nullptr);
 }
 
 }  // namespace

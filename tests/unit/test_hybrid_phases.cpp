@@ -2,8 +2,10 @@
 // conserves momentum, adds the heat of the chosen reading and does not depend on particle
 // order; the displacement density reduces to summation density; the damped viscosity is
 // Galilean invariant with antisymmetric pair forces.
-#include "hybridsph/phases/hybrid.hpp"
-#include "hybridsph/phases/wcsph.hpp"
+#include "methods/hybrid/method.hpp"
+#include "methods/hybrid/phases.hpp"
+#include "methods/shared/viscosity.hpp"
+#include "methods/wcsph/phases.hpp"
 
 #include <gtest/gtest.h>
 
@@ -32,7 +34,7 @@ struct Rig {
     nl.build(p, grid, W);
   }
   StepContext<2> context(double dt) {
-    return StepContext<2>{p, nl, W, MPI_COMM_SELF, [](FieldSet) {}, dt, 0.0, 0, {}};
+    return StepContext<2>{p, nl, W, MPI_COMM_SELF, [](FieldSet) {}, dt, 0.0, 0, true, {}};
   }
 };
 

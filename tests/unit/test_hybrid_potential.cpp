@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "hybridsph/hybrid_potential.hpp"
+#include "methods/hybrid/method.hpp"
 
 namespace hybridsph::hybrid {
 namespace {

@@ -4,13 +4,13 @@
 //   IncompressibilityClamp pass 2 of Algorithm 1: pairs closer than xi are put back at xi
 //                          (mass-weighted, Jacobi), the removed pair energy becomes heat (15)
 //   DisplacementDensity    (16) with the Newmark displacement (19)
-//   DampedViscosity        (20)-(21), read on the velocity difference (Galilean invariant)
+// The damped viscosity (20)-(21) is shared with the other methods: methods/shared/viscosity.hpp.
 // docs/method.md gives each equation as implemented and the readings chosen.
 #pragma once
 
-#include "hybridsph/hybrid_potential.hpp"
 #include "hybridsph/phase.hpp"
-#include "hybridsph/phases/wcsph.hpp"
+#include "methods/hybrid/potential.hpp"
+#include "methods/shared/newmark.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -81,8 +81,7 @@ class PotentialPressure : public Phase<D> {
       if (p.kind[i] != Kind::Fluid) continue;
       Vec<D> force = Vec<D>::Zero();
       double virial = 0.0;
-      for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-        const std::uint32_t j = nl.index(k);
+      nl.for_each(i, [&](std::uint32_t j, std::size_t) {
         const Vec<D> rij = p.x[i] - p.x[j];
         const double R = rij.norm();
         const double f = model_.force(R);
@@ -91,7 +90,7 @@ class PotentialPressure : public Phase<D> {
         // Each fluid-fluid pair is seen from both ends: half its energy here. A wall particle
         // never runs this loop, so the fluid end carries the whole pair.
         energy_ += (p.kind[j] == Kind::Fluid ? 0.5 : 1.0) * model_.energy(R);
-      }
+      });
       p.a[i] += force / p.m[i];
       p.p[i] = model_.rho0 * virial / (2.0 * D * p.m[i]);
     }
@@ -138,12 +137,11 @@ class IncompressibilityClamp : public Phase<D> {
     for (std::size_t i = 0; i < p.n_local; ++i) {
       p.clamped[i] = 0.0;
       if (p.kind[i] != Kind::Fluid) continue;
-      for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-        const std::uint32_t j = nl.index(k);
+      nl.for_each(i, [&](std::uint32_t j, std::size_t) {
         const Vec<D> rij = p.x[i] - p.x[j];
         const double R = rij.norm();
         max_compression = std::max(max_compression, 1.0 - R / model_.nearest);
-        if (R >= xi) continue;
+        if (R >= xi) return;
         const bool wall = p.kind[j] != Kind::Fluid;
         // i's share of the pair's correction: all of it against a wall, m_j / (m_i + m_j)
         // otherwise; i's share of the heat: all of it against a wall, half otherwise.
@@ -163,7 +161,7 @@ class IncompressibilityClamp : public Phase<D> {
         p.clamped[i] += 1.0;
         stop_heat += dq_stop;
         pairs += wall ? 1.0 : 0.5;
-      }
+      });
       if (p.clamped[i] > 0) particles += 1.0;
     }
     // The jumps' work: from the pair potential (booked against E_pot, which pass 1 measured
@@ -225,47 +223,15 @@ class DisplacementDensity : public Phase<D> {
     for (std::size_t i = 0; i < p.n_local; ++i) {
       const Vec<D> yi = p.x[i] + p.dr[i];
       double rho = p.m[i] * w0;
-      for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-        const std::uint32_t j = nl.index(k);
+      nl.for_each(i, [&](std::uint32_t j, std::size_t) {
         rho += p.m[j] * W.W((yi - p.x[j] - p.dr[j]).norm());
-      }
+      });
       p.rho[i] = rho;
     }
   }
 
  private:
   double beta1_;
-};
-
-/// (20)-(21) read on the velocity difference (docs/method.md, open point 8): Morris et al.
-/// (1997)'s gradient-based Laplacian, a_i += sum_j m_j 2 nu (x_ij . grad W_ij) /
-/// (rho_j (|x_ij|^2 + 0.01 h^2)) v_ij chi_ij, chi the damping factor (21). nu is the material
-/// viscosity plus the artificial one, alpha h c0 / (2 (D + 2)) (Monaghan 2005's equivalence).
-/// Uniform translation gives no force; pair terms are antisymmetric.
-template <int D>
-class DampedViscosity : public Phase<D> {
- public:
-  /// nu [m^2/s], h the smoothing length (regularisation), H the support radius (the paper's
-  /// h in chi).
-  DampedViscosity(double nu, double h, double H) : nu_(nu), h_(h), H_(H) {}
-  std::string name() const override { return "viscosity(damped)"; }
-  FieldSet reads() const override { return {Field::Density}; }
-  FieldSet fields() const override { return {Field::Density, Field::Acceleration}; }
-  void run(StepContext<D>& ctx) override {
-    const auto& W = ctx.kernel;
-    const double eps2 = 0.01 * h_ * h_;
-    add_viscous_accelerations(ctx, [&](const ViscousPair<D>& q) -> Vec<D> {
-      // Positions may have moved (clamp) since the list cached its kernel values.
-      const double r = q.rij.norm();
-      if (r <= 0.0) return Vec<D>::Zero();
-      const double damping = hybrid::chi(q.vij.norm(), H_, q.rho_i, q.rho_j, r);
-      const double f = W.dWdr(r) * r / (q.rho_j * (r * r + eps2));  // x_ij . grad W / (...)
-      return (2.0 * nu_ * q.m_j * f * damping) * q.vij;
-    });
-  }
-
- private:
-  double nu_, h_, H_;
 };
 
 }  // namespace hybridsph

@@ -66,6 +66,8 @@ class PcisphPressure : public Phase<D> {
       : s_(s), grad_sum_(prototype_gradient_sum(kernel, s.dx)) {}
 
   std::string name() const override { return "pcisph"; }
+  /// The predictor needs every non-pressure force of the step (the paper's Algorithm 1).
+  Hook hook() const override { return Hook::PressureSolve; }
   /// The loop sends its own fresh p and x* - x to the ghosts (ctx.refresh_ghosts); the values
   /// a halo build would carry are stale, so none are declared here.
   FieldSet reads() const override { return {}; }
@@ -83,14 +85,12 @@ class PcisphPressure : public Phase<D> {
     auto& p = ctx.particles;
     const std::size_t n = p.n_local;
     const double dt = ctx.dt;
-    // The stepper evaluates the final state once more with dt = t_end - t ~ 0 (for output and
-    // diagnostics, no step follows): delta ~ 1/dt^2 would blow up, so that pass keeps the
-    // pressure of the last step and only recomputes the density.
-    if (!(dt > 1e-6 * last_dt_)) {
+    // The final evaluation of a run (no step follows) keeps the pressure of the last step and
+    // only recomputes the density, for output and diagnostics.
+    if (!ctx.step_follows) {
       evaluate_only(ctx);
       return;
     }
-    last_dt_ = dt;
     const double d = delta(dt);
     a_nonp_.assign(p.a.begin(), p.a.begin() + static_cast<std::ptrdiff_t>(n));
     a_pres_.assign(n, Vec<D>::Zero());
@@ -169,12 +169,11 @@ class PcisphPressure : public Phase<D> {
   double density_at(const Particles<D>& p, const StepContext<D>& ctx, std::size_t i,
                     bool predicted) const {
     double sum = p.m[i] * ctx.kernel.W(0.0);
-    for (std::size_t k = ctx.neighbours.offset(i); k < ctx.neighbours.offset(i + 1); ++k) {
-      const std::uint32_t j = ctx.neighbours.index(k);
+    ctx.neighbours.for_each(i, [&](std::uint32_t j, std::size_t) {
       const Vec<D> xij =
           predicted ? Vec<D>(p.x[i] + p.dr[i] - p.x[j] - p.dr[j]) : Vec<D>(p.x[i] - p.x[j]);
       sum += p.m[j] * ctx.kernel.W(xij.norm());
-    }
+    });
     return sum;
   }
 
@@ -187,14 +186,13 @@ class PcisphPressure : public Phase<D> {
     for (std::size_t b = 0; b < p.n_local; ++b) {
       if (p.kind[b] == Kind::Fluid) continue;
       double num = 0.0, den = 0.0;
-      for (std::size_t k = ctx.neighbours.offset(b); k < ctx.neighbours.offset(b + 1); ++k) {
-        const std::uint32_t j = ctx.neighbours.index(k);
-        if (p.kind[j] != Kind::Fluid) continue;
+      ctx.neighbours.for_each(b, [&](std::uint32_t j, std::size_t) {
+        if (p.kind[j] != Kind::Fluid) return;
         const Vec<D> xbj = p.x[b] - p.x[j];
         const double w = ctx.kernel.W(xbj.norm());
         num += (p.p[j] + s_.rho0 * g.dot(xbj)) * w;
         den += w;
-      }
+      });
       p.p[b] = den > 0.0 ? std::max(0.0, num / den) : 0.0;
     }
   }
@@ -205,21 +203,19 @@ class PcisphPressure : public Phase<D> {
     for (std::size_t i = 0; i < p.n_local; ++i) {
       if (p.kind[i] != Kind::Fluid) continue;
       Vec<D> acc = Vec<D>::Zero();
-      for (std::size_t k = ctx.neighbours.offset(i); k < ctx.neighbours.offset(i + 1); ++k) {
-        const std::uint32_t j = ctx.neighbours.index(k);
+      ctx.neighbours.for_each(i, [&](std::uint32_t j, std::size_t) {
         const Vec<D> xij = p.x[i] - p.x[j];
         const double r = xij.norm();
-        if (r <= 0.0) continue;
+        if (r <= 0.0) return;
         const double pj = p.p[j];
         acc -= (p.m[j] * (p.p[i] + pj) * inv_rho0_2) * ctx.kernel.gradW(xij, r);
-      }
+      });
       a_pres_[i] = acc;
     }
   }
 
   PcisphSettings s_;
   double grad_sum_;
-  double last_dt_ = 0.0;                 ///< the last step taken
   std::vector<Vec<D>> a_nonp_, a_pres_;  // per local particle, scratch kept between steps
 };
 

@@ -19,8 +19,6 @@
 #include <array>
 #include <vector>
 
-#include "hybridsph/case.hpp"
-
 namespace hybridsph::hybrid {
 
 /// Parameters of one pair interaction, all lengths in potential units.
@@ -143,12 +141,6 @@ Calibration calibrate(int dim, double support_over_dx, double eps, double zeta, 
 Calibration calibrate(int dim, double support_over_dx, double eps, double zeta, double alpha,
                       double eta);
 
-/// Same, from the user's hybrid parameters (eps, zeta, alpha, eta).
-Calibration calibrate(int dim, double support_over_dx, const HybridParams& params, Lattice lattice);
-
-/// Same, from the user's hybrid parameters, for kDefaultLattice (ClosePacked).
-Calibration calibrate(int dim, double support_over_dx, const HybridParams& params);
-
 // --- harmonic stability of the rest lattice ------------------------------------------------
 
 /// The harmonic phonon spectrum of a calibrated rest lattice (unit masses, potential units).
@@ -214,23 +206,5 @@ struct ClampResult {
 /// test |F_p| > |F_C| (force decreases monotonically there).
 ClampResult clamp_pair(double R, double m_i, double m_j, double xi, const PotentialShape& shape,
                        HeatModel model = HeatModel::WorkRemoved);
-
-// --- damped viscosity factor and Newmark step (eqs. 19, 21; METHOD.md points 7, 8) ---------
-
-/// Eq. (21): chi = exp(-2 |dv| / (cbrt(h) sqrt(rho_i rho_j) R)), dv = |v_j - v_i|. Evaluated
-/// as printed, in whatever units the caller passes (SI in the solver); the exponent is not
-/// dimensionless (docs/method.md). chi(0) = 1; requires h, rho_i, rho_j, R > 0.
-double chi(double dv, double h, double rho_i, double rho_j, double R);
-
-/// Eq. (19) read with (17)-(18) (METHOD.md point 7):
-///     dr = v dt + dt^2 [ (3 - beta1)/6 a_n + beta1/6 a_{n+1} ],
-/// i.e. Newmark's displacement with beta = beta1 / 6 (beta1 = 1.5: average acceleration;
-/// beta1 = 0: the Taylor step v dt + a_n dt^2 / 2). Works for double and Eigen vectors.
-template <class Vec>
-Vec newmark_displacement(const Vec& v, const Vec& a_n, const Vec& a_np1, double dt, double beta1) {
-  const double w_n = (3.0 - beta1) / 6.0;
-  const double w_np1 = beta1 / 6.0;
-  return Vec(v * dt + (dt * dt) * (w_n * a_n + w_np1 * a_np1));
-}
 
 }  // namespace hybridsph::hybrid

@@ -13,8 +13,8 @@
 // writes into i (no Newton's-third-law scatter), so results do not depend on the rank count.
 #pragma once
 
-#include "hybridsph/hybrid_potential.hpp"
 #include "hybridsph/phase.hpp"
+#include "methods/shared/newmark.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -69,13 +69,11 @@ class GasDensity : public Phase<D> {
       double sum = p.m[i] * w0;
       if (predicted_) {
         const Vec<D> yi = p.x[i] + p.dr[i];
-        for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-          const std::uint32_t j = nl.index(k);
+        nl.for_each(i, [&](std::uint32_t j, std::size_t) {
           sum += p.m[j] * ctx.kernel.W((yi - p.x[j] - p.dr[j]).norm());
-        }
+        });
       } else {
-        for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k)
-          sum += p.m[nl.index(k)] * nl.w(k);
+        nl.for_each(i, [&](std::uint32_t j, std::size_t k) { sum += p.m[j] * nl.w(k); });
       }
       p.rho[i] = sum;
       p.p[i] = p.kind[i] == Kind::Fluid ? (gamma_ - 1.0) * sum * p.u[i] : 0.0;
@@ -132,12 +130,11 @@ class GasForces : public Phase<D> {
       const double ci = sound_speed(p.p[i], p.rho[i]);
       Vec<D> acc = Vec<D>::Zero();
       double work = 0.0, heat = 0.0;
-      for (std::size_t k = ctx.neighbours.offset(i); k < ctx.neighbours.offset(i + 1); ++k) {
-        const std::uint32_t j = ctx.neighbours.index(k);
-        if (p.kind[j] != Kind::Fluid) continue;
+      ctx.neighbours.for_each(i, [&](std::uint32_t j, std::size_t) {
+        if (p.kind[j] != Kind::Fluid) return;
         const Vec<D> xij = p.x[i] - p.x[j];
         const double r = xij.norm();
-        if (r <= 0.0) continue;
+        if (r <= 0.0) return;
         const double dWdr = ctx.kernel.dWdr(r);
         const Vec<D> gradW = (dWdr / r) * xij;
         const Vec<D> vij = p.v[i] - p.v[j];
@@ -162,7 +159,7 @@ class GasForces : public Phase<D> {
           const double v_sig_u = std::sqrt(std::abs(p.p[i] - p.p[j]) / rho_bar);
           heat += p.m[j] * prm_.conductivity * v_sig_u * (p.u[i] - p.u[j]) / rho_bar * dWdr;
         }
-      }
+      });
       p.a[i] += acc;
       p.du[i] += 0.5 * work + heat;
     }

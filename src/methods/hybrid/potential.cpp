@@ -1,6 +1,6 @@
 // The hybrid pressure potential: eqs. (10)-(15), (19), (21) of the paper, and the calibration
 // of its units. Derivations are in docs/method.md; comments here say why, not what.
-#include "hybridsph/hybrid_potential.hpp"
+#include "methods/hybrid/potential.hpp"
 
 #include <Eigen/Dense>
 #include <array>
@@ -383,12 +383,6 @@ Calibration calibrate(int dim, double support_over_dx, double eps, double zeta, 
   return calibrate(dim, support_over_dx, eps, zeta, alpha, eta, kDefaultLattice);
 }
 
-Calibration calibrate(int dim, double support_over_dx, const HybridParams& params,
-                      Lattice lattice) {
-  return calibrate(dim, support_over_dx, params.eps, params.zeta, params.alpha, params.eta,
-                   lattice);
-}
-
 PhononScan phonon_scan(int dim, Lattice lattice, const Calibration& cal, int grid) {
   check_dim(dim);
   if (!(cal.s > 0 && cal.bulk_modulus > 0)) refuse("calibration", "is not initialised");
@@ -474,10 +468,6 @@ double min_phonon_eigenvalue(int dim, Lattice lattice, const Calibration& cal) {
   return phonon_scan(dim, lattice, cal).min_eigenvalue;
 }
 
-Calibration calibrate(int dim, double support_over_dx, const HybridParams& params) {
-  return calibrate(dim, support_over_dx, params, kDefaultLattice);
-}
-
 PhysicalScale physical_scale(const Calibration& cal, int dim, double dx, double rho0, double c0) {
   check_dim(dim);
   if (!(dx > 0)) refuse("dx", "must be positive, got " + str(dx));
@@ -520,11 +510,6 @@ ClampResult clamp_pair(double R, double m_i, double m_j, double xi, const Potent
       break;
   }
   return out;
-}
-
-double chi(double dv, double h, double rho_i, double rho_j, double R) {
-  if (dv == 0.0) return 1.0;  // also avoids 0/0 for coincident particles
-  return std::exp(-2.0 * std::abs(dv) / (std::cbrt(h) * std::sqrt(rho_i * rho_j) * R));
 }
 
 }  // namespace hybridsph::hybrid

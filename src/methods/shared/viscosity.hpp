@@ -1,82 +1,14 @@
-// Weakly compressible SPH (Becker & Teschner 2007): summation density, the Tait equation of
-// state and the symmetric pressure force. Boundary particles (Akinci et al. 2012) enter the
-// density with their volume-weighted mass m_b = rho0 * Psi_b, and the pressure force with
-// pressure mirroring (p_b = p_i, rho_b = rho_i; Band et al. 2018's refinement of Akinci).
+// The viscosity models every liquid method may name (effects.viscosity): Monaghan's artificial
+// viscosity, Morris et al. (1997)'s laminar viscosity and the paper's damped viscosity
+// (20)-(21). They share one pair loop (add_viscous_accelerations).
 #pragma once
 
 #include "hybridsph/phase.hpp"
+#include "methods/shared/newmark.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace hybridsph {
-
-/// rho_i = sum_j m_j W_ij over fluid and walls (including i itself), from the kernel values
-/// cached in the neighbour list.
-template <int D>
-void summation_density(const Particles<D>& p, const NeighbourList<D>& nl,
-                       const SmoothingKernel<D>& W, std::vector<double>& rho) {
-  const double w0 = W.W(0.0);
-  for (std::size_t i = 0; i < p.n_local; ++i) {
-    double sum = p.m[i] * w0;
-    for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) sum += p.m[nl.index(k)] * nl.w(k);
-    rho[i] = sum;
-  }
-}
-
-struct TaitEos {
-  double rho0, B, gamma;
-  bool clamp_negative;
-  double operator()(double rho) const {
-    const double pr = B * (std::pow(rho / rho0, gamma) - 1.0);
-    return clamp_negative ? std::max(pr, 0.0) : pr;
-  }
-};
-
-/// Summation density and Tait pressure of the local fluid; refreshes both on ghosts.
-template <int D>
-class TaitPressure : public Phase<D> {
- public:
-  explicit TaitPressure(TaitEos eos) : eos_(eos) {}
-  std::string name() const override { return "density+tait"; }
-  FieldSet fields() const override { return {Field::Density, Field::Pressure}; }
-  FieldSet refresh_after() const override { return {Field::Density, Field::Pressure}; }
-  void run(StepContext<D>& ctx) override {
-    auto& p = ctx.particles;
-    summation_density(p, ctx.neighbours, ctx.kernel, p.rho);
-    for (std::size_t i = 0; i < p.n_local; ++i)
-      p.p[i] = p.kind[i] == Kind::Fluid ? eos_(p.rho[i]) : 0.0;
-  }
-
- private:
-  TaitEos eos_;
-};
-
-/// a_i -= sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad W_ij, walls mirrored.
-template <int D>
-class SymmetricPressureForce : public Phase<D> {
- public:
-  std::string name() const override { return "pressure-force"; }
-  FieldSet reads() const override { return {Field::Density, Field::Pressure}; }
-  FieldSet fields() const override {
-    return {Field::Density, Field::Pressure, Field::Acceleration};
-  }
-  void run(StepContext<D>& ctx) override {
-    auto& p = ctx.particles;
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
-      const double pi = p.p[i] / (p.rho[i] * p.rho[i]);
-      Vec<D> acc = Vec<D>::Zero();
-      const auto& nl = ctx.neighbours;
-      for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-        const std::uint32_t j = nl.index(k);
-        const double pj = p.kind[j] == Kind::Fluid ? p.p[j] / (p.rho[j] * p.rho[j]) : pi;
-        acc -= (p.m[j] * (pi + pj) * nl.g(k)) * (p.x[i] - p.x[j]);
-      }
-      p.a[i] += acc;
-    }
-  }
-};
 
 /// One fluid-neighbour pair as the viscous terms see it: a wall is at rest and takes the fluid
 /// particle's density (no-slip friction).
@@ -99,8 +31,7 @@ void add_viscous_accelerations(StepContext<D>& ctx, Term&& term) {
   for (std::size_t i = 0; i < p.n_local; ++i) {
     if (p.kind[i] != Kind::Fluid) continue;
     Vec<D> acc = Vec<D>::Zero();
-    for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-      const std::uint32_t j = nl.index(k);
+    nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
       const bool wall = p.kind[j] != Kind::Fluid;
       const ViscousPair<D> pair{j,
                                 k,
@@ -110,7 +41,7 @@ void add_viscous_accelerations(StepContext<D>& ctx, Term&& term) {
                                 wall ? p.rho[i] : p.rho[j],
                                 p.m[j]};
       acc += term(pair);
-    }
+    });
     p.a[i] += acc;
   }
 }
@@ -164,22 +95,35 @@ class LaminarViscosity : public Phase<D> {
   double nu_, h_;
 };
 
-/// A uniform body force.
+/// (20)-(21) read on the velocity difference (docs/method.md, open point 8): Morris et al.
+/// (1997)'s gradient-based Laplacian, a_i += sum_j m_j 2 nu (x_ij . grad W_ij) /
+/// (rho_j (|x_ij|^2 + 0.01 h^2)) v_ij chi_ij, chi the damping factor (21). nu is the material
+/// viscosity plus the artificial one, alpha h c0 / (2 (D + 2)) (Monaghan 2005's equivalence).
+/// Uniform translation gives no force; pair terms are antisymmetric.
 template <int D>
-class Gravity : public Phase<D> {
+class DampedViscosity : public Phase<D> {
  public:
-  explicit Gravity(const Vec<D>& g) : g_(g) {}
-  std::string name() const override { return "gravity"; }
-  FieldSet fields() const override { return {Field::Acceleration}; }
+  /// nu [m^2/s], h the smoothing length (regularisation), H the support radius (the paper's
+  /// h in chi).
+  DampedViscosity(double nu, double h, double H) : nu_(nu), h_(h), H_(H) {}
+  std::string name() const override { return "viscosity(damped)"; }
+  FieldSet reads() const override { return {Field::Density}; }
+  FieldSet fields() const override { return {Field::Density, Field::Acceleration}; }
   void run(StepContext<D>& ctx) override {
-    auto& p = ctx.particles;
-    for (std::size_t i = 0; i < p.n_local; ++i)
-      if (p.kind[i] == Kind::Fluid) p.a[i] += g_;
+    const auto& W = ctx.kernel;
+    const double eps2 = 0.01 * h_ * h_;
+    add_viscous_accelerations(ctx, [&](const ViscousPair<D>& q) -> Vec<D> {
+      // Positions may have moved (clamp) since the list cached its kernel values.
+      const double r = q.rij.norm();
+      if (r <= 0.0) return Vec<D>::Zero();
+      const double damping = hybrid::chi(q.vij.norm(), H_, q.rho_i, q.rho_j, r);
+      const double f = W.dWdr(r) * r / (q.rho_j * (r * r + eps2));  // x_ij . grad W / (...)
+      return (2.0 * nu_ * q.m_j * f * damping) * q.vij;
+    });
   }
-  const Vec<D>& g() const { return g_; }
 
  private:
-  Vec<D> g_;
+  double nu_, h_, H_;
 };
 
 }  // namespace hybridsph

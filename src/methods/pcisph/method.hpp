@@ -1,0 +1,16 @@
+// PCISPH's parameters (method: {type: pcisph, ...}).
+#pragma once
+
+#include "methods/method.hpp"
+
+namespace hybridsph {
+
+struct PcisphParams : MethodParams {
+  double density_error = 0.01;  ///< target max |rho - rho0| / rho0
+  int min_iterations = 3;
+  int max_iterations = 50;
+  double c0 = 0.0;     ///< signal speed of the CFL step; 0: 10 * v_ref
+  double v_ref = 0.0;  ///< reference speed; 0: sqrt(2 g H) from gravity and fluid height
+};
+
+}  // namespace hybridsph
