@@ -27,7 +27,7 @@ METHODS = ["wcsph", "pcisph", "hybrid"]
 
 def run(case, out, ranks, overrides):
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    cmd = ["mpirun", "--oversubscribe", "-np", str(ranks), BINARY, case, "--output", out, "--quiet"]
+    cmd = ["mpirun", "--oversubscribe", "-np", str(ranks), BINARY, case, "--output", out, "--quiet", "--overwrite"]
     for o in overrides:
         cmd += ["--set", o]
     done = subprocess.run(cmd, env=env, capture_output=True, text=True)

@@ -32,6 +32,28 @@ const Names kTopKeys{"name",  "dimension", "domain", "periodic", "resolution", "
 const Names kOutputFields{"velocity",     "density",         "pressure", "mass",
                           "acceleration", "internal_energy", "clamped",  "neighbours"};
 
+// Ranges of the physical inputs: wide enough for any liquid or gas case in SI units, narrow
+// enough that no product the solver forms (rho0 c0^2, m v^2, cells per axis, ...) leaves the
+// range of a double or of a 64-bit count.
+const Range kDensityRange = between(1e-12, false, 1e12, false);                 // kg/m^3
+const Range kMassRange = between(1e-100, false, 1e100, false);                  // kg
+const Range kVelocityRange = between(-2.99792458e8, true, 2.99792458e8, true);  // slower than light
+const Range kCoordinateRange = between(-1e12, false, 1e12, false);              // m
+const Range kSpacingRange = between(1e-12, false, 1e12, false);                 // m
+constexpr double kMaxSteps = 1e12;        ///< time.end / time.dt
+constexpr double kMaxCells = 2147483647;  ///< cells of the grid (2^31 - 1: int cell ids)
+constexpr double kMaxParticles = 1e12;    ///< over all fluid blocks
+
+/// A number that must satisfy `basic` (its message as before, e.g. "> 0") and then lie in the
+/// range this solver accepts.
+double sane_number(const Value& v, const Range& basic, const Range& sane) {
+  const double x = v.number(basic);
+  if (!sane.contains(x))
+    v.fail("got " + clip(v.node().Scalar()) + ", outside the range this solver accepts",
+           sane.text());
+  return x;
+}
+
 /// Axis names usable in this dimension: {"x", "y"} for 2.
 Names axis_names(int dimension) {
   Names names;
@@ -54,7 +76,7 @@ BoxEntry read_box(const Value& v, int dimension) {
   Map m(v, Names{"lo", "hi"});
   std::string expected = "a list of " + std::to_string(dimension) + " numbers";
   BoxEntry b{{}, m.need("lo", expected), m.need("hi", expected)};
-  b.box = Box{b.lo.vector(dimension), b.hi.vector(dimension)};
+  b.box = Box{b.lo.vector(dimension, kCoordinateRange), b.hi.vector(dimension, kCoordinateRange)};
   for (int a = 0; a < dimension; ++a)
     if (!(b.box.hi[a] > b.box.lo[a]))
       b.hi.fail("hi[" + std::to_string(a) + "] = " + number_text(b.box.hi[a]) +
@@ -109,18 +131,19 @@ void read_fluid(const Value& v, Case& c) {
   const int dim = c.dimension;
   auto blocks = v.list("a list of fluid blocks, each a map with at least box: {lo: ..., hi: ...}");
   if (blocks.empty()) v.fail("the scene is empty (no fluid block)", "at least one fluid block");
+  double total = 0;
   for (const Value& b : blocks) {
     Map m(b, Names{"box", "velocity", "dx", "density", "pressure", "mass"});
     FluidBlock block;
     Value box_value = m.need("box", "a map {lo: [...], hi: [...]}");
     BoxEntry box = read_box(box_value, dim);
     block.box = box.box;
-    if (auto x = m.get("velocity")) block.velocity = x->vector(dim);
-    if (auto x = m.get("dx")) block.dx = x->number(above(0));
-    if (auto x = m.get("density")) block.density = x->number(above(0));
+    if (auto x = m.get("velocity")) block.velocity = x->vector(dim, kVelocityRange);
+    if (auto x = m.get("dx")) block.dx = sane_number(*x, above(0), kSpacingRange);
+    if (auto x = m.get("density")) block.density = sane_number(*x, above(0), kDensityRange);
     if (auto x = m.get("pressure"))
       block.pressure = x->number(c.method.room->compressible() ? above(0) : kAnyReal);
-    if (auto x = m.get("mass")) block.mass = x->number(above(0));
+    if (auto x = m.get("mass")) block.mass = sane_number(*x, above(0), kMassRange);
 
     // Inside the domain (a relative tolerance forgives rounding in the case file).
     for (int a = 0; a < dim; ++a) {
@@ -153,6 +176,25 @@ void read_fluid(const Value& v, Case& c) {
       box_value.fail(
           "the block would hold " + number_text(count) + " particles at dx = " + number_text(dx),
           "at most 1e12 particles per block (a larger dx)");
+    total += count;
+    if (total > kMaxParticles)
+      box_value.fail("the fluid blocks would hold " + number_text(total) + " particles",
+                     "at most 1e12 particles in all (a larger dx)");
+    // Blocks must not overlap: their particles would sit on top of each other.
+    for (std::size_t k = 0; k < c.fluid.size(); ++k) {
+      const Box& other = c.fluid[k].box;
+      bool overlap = true;
+      for (int a = 0; a < dim; ++a) {
+        const double tol = 1e-9 * (c.domain.hi[a] - c.domain.lo[a]);
+        overlap =
+            overlap && block.box.lo[a] < other.hi[a] - tol && other.lo[a] < block.box.hi[a] - tol;
+      }
+      if (overlap)
+        box_value.fail("this block " + box_text(block.box, dim) + " overlaps fluid[" +
+                           std::to_string(k) + "] " + box_text(other, dim),
+                       "fluid blocks that do not overlap (their particles would sit on top of "
+                       "each other)");
+    }
     c.fluid.push_back(block);
   }
 }
@@ -220,11 +262,17 @@ Case read_case(const YAML::Node& root, Reader& reader) {
   std::string stem = std::filesystem::path(c.source).stem().string();
   c.name = stem.empty() ? "case" : stem;
   if (auto n = m.get("name")) {
-    const std::string expected = "a name of letters, digits, '_', '-' and '.'";
+    // The default output folder is out/NAME: the name must stay one folder under out/.
+    const std::string expected =
+        "a name of at most 100 letters, digits, '_', '-' and '.', starting with a letter, a digit "
+        "or '_'";
     c.name = n->text(expected);
-    bool ok = !c.name.empty() && std::all_of(c.name.begin(), c.name.end(), [](char ch) {
-      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
-    });
+    bool ok = !c.name.empty() && c.name.size() <= 100 &&
+              (std::isalnum(static_cast<unsigned char>(c.name[0])) || c.name[0] == '_') &&
+              std::all_of(c.name.begin(), c.name.end(), [](char ch) {
+                return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
+                       ch == '.';
+              });
     if (!ok) n->fail("got '" + clip(c.name) + "'", expected);
   }
 
@@ -244,9 +292,10 @@ Case read_case(const YAML::Node& root, Reader& reader) {
       c.periodic[a] = true;
     }
   }
+  Map res(m.need("resolution", "a map {dx: ..., lattice: ...}"), Names{"dx", "lattice"});
+  const Value dx_value = res.need("dx", "a number > 0");
   {
-    Map res(m.need("resolution", "a map {dx: ..., lattice: ...}"), Names{"dx", "lattice"});
-    c.dx = res.need("dx", "a number > 0").number(above(0));
+    c.dx = sane_number(dx_value, above(0), kSpacingRange);
     if (auto l = res.get("lattice"))
       c.lattice = l->choice(std::vector<std::pair<std::string, LatticeKind>>{
           {"cubic", LatticeKind::Cubic}, {"close_packed", LatticeKind::ClosePacked}});
@@ -261,11 +310,21 @@ Case read_case(const YAML::Node& root, Reader& reader) {
     c.kernel.support = c.kernel.kind == KernelKind::Quintic ? 3.0 : 2.0;
     if (auto s = km.get("support")) c.kernel.support = s->number(above(1));
   }
+  {  // The cell grid (edge >= the support radius) must stay countable.
+    double cells = 1;
+    for (int a = 0; a < dim; ++a)
+      cells *=
+          std::max(1.0, std::floor((c.domain.hi[a] - c.domain.lo[a]) / (c.kernel.support * c.dx)));
+    if (cells > kMaxCells)
+      dx_value.fail("the domain " + box_text(c.domain, dim) + " would need " + number_text(cells) +
+                        " cells of the support radius " + number_text(c.kernel.support * c.dx),
+                    "at most 2^31 - 1 cells (a larger dx or a smaller domain)");
+  }
 
   // physics
   if (auto mat = m.get("material")) {
     Map mm(*mat, Names{"rho0", "viscosity"});
-    if (auto x = mm.get("rho0")) c.material.rho0 = x->number(above(0));
+    if (auto x = mm.get("rho0")) c.material.rho0 = sane_number(*x, above(0), kDensityRange);
     if (auto x = mm.get("viscosity")) c.material.viscosity = x->number(at_least(0));
   }
   read_method(m.need("method", "a map with key type (" + either(method_names()) + ")"), c);
@@ -278,7 +337,12 @@ Case read_case(const YAML::Node& root, Reader& reader) {
     Map tm(m.need("time", "a map {end: ..., dt: ..., cfl: ..., max_steps: ...}"),
            Names{"end", "dt", "cfl", "max_steps"});
     c.time.end = tm.need("end", "a number > 0").number(above(0));
-    if (auto x = tm.get("dt")) c.time.dt = x->number(above(0));
+    if (auto x = tm.get("dt")) {
+      c.time.dt = x->number(above(0));
+      if (c.time.end / *c.time.dt > kMaxSteps)
+        x->fail("time.end / dt = " + number_text(c.time.end / *c.time.dt) + " steps",
+                "at most 1e12 steps (a larger dt)");
+    }
     if (auto x = tm.get("cfl")) c.time.cfl = x->number(between(0, true, 1, false));
     if (auto x = tm.get("max_steps"))
       c.time.max_steps =
@@ -345,22 +409,29 @@ Case parse_case(const std::string& path, const std::vector<std::string>& overrid
 
 namespace hybridsph {
 
-CaseError Case::error(const std::string& key, const std::string& problem,
-                      const std::string& expected) const {
+std::pair<std::string, int> Case::location(const std::string& key) const {
   // The entry itself, or the nearest enclosing entry the file (or --set) gave.
   std::string where = key;
   for (;;) {
     const auto it = source_locations.find(where);
-    if (it != source_locations.end())
-      return CaseError(
-          key, it->second.second,
-          "error: " + it->second.first + ": " + key + ": " + problem + "; expected " + expected);
+    if (it != source_locations.end()) return it->second;
     const auto cut = where.find_last_of(".[");
     if (cut == std::string::npos) break;
     where = where.substr(0, cut);
   }
-  return CaseError(key, 0,
-                   "error: " + source + ": " + key + ": " + problem + "; expected " + expected);
+  return {source, 0};
+}
+
+CaseError Case::error(const std::string& key, const std::string& problem,
+                      const std::string& expected) const {
+  const auto [where, line] = location(key);
+  return CaseError(key, line,
+                   "error: " + where + ": " + key + ": " + problem + "; expected " + expected);
+}
+
+std::string Case::warning(const std::string& key, const std::string& problem,
+                          const std::string& advice) const {
+  return "warning: " + location(key).first + ": " + key + ": " + problem + "; " + advice;
 }
 
 }  // namespace hybridsph

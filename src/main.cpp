@@ -6,6 +6,7 @@
 #include <mpi.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -22,15 +23,20 @@ constexpr const char* kUsage =
     "  --set key=value     overrides one case entry, e.g. --set time.end=0.5 --set "
     "method.type=hybrid\n"
     "  --validate          checks the case and prints what it resolves to, without running\n"
+    "  --overwrite         replaces an earlier run's output in DIR (refused without it)\n"
+    "  --max-memory GB     refuses a scene estimated above GB per rank (default: the node's\n"
+    "                      memory shared by its ranks)\n"
     "  --quiet             no progress lines\n"
     "  --version           prints the version\n"
     "  --help              prints this text\n"
-    "Exit status: 0 success, 1 run-time failure, 2 bad command line or case file.\n";
+    "Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
+    "folder, 3 the run diverged (the watchdog stopped it; summary.json says why).\n";
 
 struct Args {
   std::string case_file, output;
   std::vector<std::string> overrides;
-  bool validate = false, version = false, help = false, quiet = false;
+  bool validate = false, version = false, help = false, quiet = false, overwrite = false;
+  double max_memory_gb = 0.0;  ///< 0: the default bound
 };
 
 /// Throws std::invalid_argument with a message for the user.
@@ -52,6 +58,14 @@ Args parse_args(int argc, char** argv) {
       a.overrides.push_back(arg.substr(6));
     } else if (arg == "--validate") {
       a.validate = true;
+    } else if (arg == "--overwrite") {
+      a.overwrite = true;
+    } else if (arg == "--max-memory") {
+      const std::string v = value("--max-memory");
+      char* end = nullptr;
+      a.max_memory_gb = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != 0 || !(a.max_memory_gb > 0) || a.max_memory_gb > 1e9)
+        throw std::invalid_argument("--max-memory '" + v + "': expected a number of GB > 0");
     } else if (arg == "--quiet") {
       a.quiet = true;
     } else if (arg == "--version") {
@@ -74,8 +88,9 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
-void print_resolved(const hybridsph::Case& c) {
+void print_resolved(const hybridsph::Case& c, int ranks, double memory_bound) {
   const auto r = hybridsph::resolve(c);
+  for (const auto& w : hybridsph::resolved_warnings(c, r)) std::fprintf(stderr, "%s\n", w.c_str());
   std::printf("case %s (%s): valid\n", c.name.c_str(), c.source.c_str());
   std::printf("  dimension %d, method %s, kernel %s with support %.4g m (%.3g dx)\n", c.dimension,
               c.method.type.c_str(), hybridsph::to_string(c.kernel.kind), r.support,
@@ -90,6 +105,10 @@ void print_resolved(const hybridsph::Case& c) {
   else
     std::printf("  dt: fixed %.4g s, %.0f steps to t = %.4g s\n", r.dt, c.time.end / r.dt,
                 c.time.end);
+  const double particles = static_cast<double>(r.n_fluid + r.n_wall);
+  std::printf("  memory: about %.3g MB per rank on %d rank%s (bound %.3g GB per rank)\n",
+              particles * hybridsph::kBytesPerParticle / ranks / 1e6, ranks, ranks > 1 ? "s" : "",
+              memory_bound / 1e9);
 }
 
 }  // namespace
@@ -110,11 +129,19 @@ int main(int argc, char** argv) {
       if (rank == 0)
         for (const auto& w : c.warnings) std::fprintf(stderr, "%s\n", w.c_str());
       if (args.validate) {
-        if (rank == 0) print_resolved(c);
+        int ranks = 1;
+        MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+        hybridsph::RunOptions limits;
+        limits.max_memory_per_rank = args.max_memory_gb * 1e9;
+        const double bound = hybridsph::memory_bound_per_rank(MPI_COMM_WORLD, limits);
+        hybridsph::check_memory(c, ranks, bound);
+        if (rank == 0) print_resolved(c, ranks, bound);
       } else {
         hybridsph::RunOptions options;
         options.output_dir = args.output.empty() ? "out/" + c.name : args.output;
         options.progress = !args.quiet;
+        options.overwrite = args.overwrite;
+        options.max_memory_per_rank = args.max_memory_gb * 1e9;
         status = hybridsph::run_case(MPI_COMM_WORLD, c, options);
       }
     }

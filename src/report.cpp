@@ -98,6 +98,9 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   f << "{\n";
   f << "  \"case\": " << json_string(r.case_name) << ",\n";
   f << "  \"method\": " << json_string(r.method) << ",\n";
+  f << "  \"status\": " << json_string(r.status) << ",\n";
+  if (!r.status_reason.empty())
+    f << "  \"status_reason\": " << json_string(r.status_reason) << ",\n";
   f << "  \"dimension\": " << r.dimension << ",\n";
   f << "  \"ranks\": " << r.ranks << ",\n";
   f << "  \"decomposition\": " << json_string(r.decomposition) << ",\n";

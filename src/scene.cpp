@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace hybridsph {
@@ -47,19 +48,20 @@ void for_each_lattice(int dim, LatticeKind kind, const Real3& lo, const Real3& h
                       F&& fn) {
   const LatticeCell L = lattice_cell(dim, kind, dx);
   const double inset = L.nearest - 0.5 * dx;
-  std::array<int, 3> n{1, 1, 1};
+  std::array<std::int64_t, 3> n{1, 1, 1};  // 64-bit: a fine 1D tube exceeds 2^31 sites
   for (int k = 0; k < dim; ++k)
-    n[k] = std::max(0, static_cast<int>(std::ceil((hi[k] - lo[k]) / L.cell[k])) + 1);
+    n[k] = std::max<std::int64_t>(
+        0, static_cast<std::int64_t>(std::ceil((hi[k] - lo[k]) / L.cell[k])) + 1);
   const double tol = 1e-9 * dx;
   Real3 x{0, 0, 0};
-  for (int c = 0; c < n[2]; ++c)
-    for (int b = 0; b < n[1]; ++b)
-      for (int a = 0; a < n[0]; ++a)
+  for (std::int64_t c = 0; c < n[2]; ++c)
+    for (std::int64_t b = 0; b < n[1]; ++b)
+      for (std::int64_t a = 0; a < n[0]; ++a)
         for (const Real3& site : L.basis) {
-          const std::array<int, 3> idx{a, b, c};
+          const std::array<std::int64_t, 3> idx{a, b, c};
           bool inside = true;
           for (int k = 0; k < dim; ++k) {
-            x[k] = lo[k] + inset + (idx[k] + site[k]) * L.cell[k];
+            x[k] = lo[k] + inset + (static_cast<double>(idx[k]) + site[k]) * L.cell[k];
             inside = inside && x[k] <= hi[k] - inset + tol;
           }
           if (inside) fn(x);
@@ -214,13 +216,48 @@ Resolved resolve(const Case& c) {
   r.initial_speed = v0;
   r.free_fall_speed = std::sqrt(2.0 * gravity_norm(c) * r.fluid_height);
   c.method.room->resolve(c, r);  // v_ref and c0: the method's defaults
+  if (r.speed_bound == 0.0) r.speed_bound = 2.0 * std::max(r.c0, 10.0 * r.v_ref);
   r.cfl = !c.time.dt.has_value();
-  if (r.cfl) {
-    r.dt = r.c0 + v0 > 0 ? c.time.cfl * r.smoothing / (r.c0 + v0) : 0.0;
-  } else {
-    r.dt = *c.time.dt;
-  }
+  r.cfl_dt = r.c0 + v0 > 0 ? c.time.cfl * r.smoothing / (r.c0 + v0) : 0.0;
+  r.dt = r.cfl ? r.cfl_dt : *c.time.dt;
   return r;
+}
+
+double estimate_particles(const Case& c) {
+  const int dim = c.dimension;
+  double n = 0.0;
+  for (const auto& block : c.fluid) {
+    double count = 1.0;
+    for (int k = 0; k < dim; ++k)
+      count *= (block.box.hi[k] - block.box.lo[k]) / block.dx.value_or(c.dx);
+    n += count;
+  }
+  if (c.walls.any()) {  // the shell of walls around the domain box
+    double inner = 1.0, outer = 1.0;
+    for (int k = 0; k < dim; ++k) {
+      const double length = c.domain.hi[k] - c.domain.lo[k];
+      const double grow = c.walls.layers * c.dx * (c.walls.sides[2 * k] + c.walls.sides[2 * k + 1]);
+      inner *= length / c.dx;
+      outer *= (length + grow) / c.dx;
+    }
+    n += outer - inner;
+  }
+  return n;
+}
+
+std::vector<std::string> resolved_warnings(const Case& c, const Resolved& r) {
+  std::vector<std::string> out;
+  if (!r.cfl && r.cfl_dt > 0 && r.dt > r.cfl_dt) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "%.4g s is %.3g times the CFL step of the fluid at rest (%.4g s: time.cfl %.3g, "
+                  "c0 %.4g m/s)",
+                  r.dt, r.dt / r.cfl_dt, r.cfl_dt, c.time.cfl, r.c0);
+    out.push_back(c.warning("time.dt", buf,
+                            "the run may diverge (the watchdog stops it); leave time.dt unset "
+                            "for the CFL step"));
+  }
+  return out;
 }
 
 }  // namespace hybridsph

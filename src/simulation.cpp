@@ -14,22 +14,30 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <string_view>
+
+#include <unistd.h>
 
 namespace hybridsph {
 
 namespace {
 
-/// Conserved quantities and errors of the current state, reduced over ranks.
-template <int D>
+/// Conserved quantities and errors of the current state, reduced over ranks. `flag(i)` is the
+/// watchdog's per-particle check: a positive key for a local fluid particle in trouble (the
+/// smallest key over all ranks is returned in `worst`, 0 when none): it rides on the same
+/// reduction, so the watchdog costs no extra message on a healthy step.
+template <int D, class Flag>
 Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
-                     const PhaseList<D>& phases) {
+                     const PhaseList<D>& phases, Flag&& flag, double& worst) {
   // [mass, momentum x3, kinetic, gravity potential, heat, phase potentials]
   std::array<double, 8> sum{};
   for (const auto& phase : phases) sum[7] += phase->potential_energy();
-  double max_err = 0.0;
+  // [max density error, -(smallest watchdog key)], both reduced with MAX
+  std::array<double, 2> max_err_key{0.0, -std::numeric_limits<double>::infinity()};
+  double& max_err = max_err_key[0];
   const Vec<D> g = c.effects.gravity ? from3<D>(*c.effects.gravity) : Vec<D>::Zero();
   for (std::size_t i = 0; i < p.n_local; ++i) {
     if (p.kind[i] != Kind::Fluid) continue;
@@ -41,9 +49,11 @@ Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
     if (p.has(Field::Energy)) sum[6] += m * p.u[i];
     if (p.has(Field::Density))
       max_err = std::max(max_err, (p.rho[i] - c.material.rho0) / c.material.rho0);
+    if (const double key = flag(i); key > 0) max_err_key[1] = std::max(max_err_key[1], -key);
   }
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(MPI_IN_PLACE, &max_err, 1, MPI_DOUBLE, MPI_MAX, comm);
+  MPI_Allreduce(MPI_IN_PLACE, max_err_key.data(), 2, MPI_DOUBLE, MPI_MAX, comm);
+  worst = std::isfinite(max_err_key[1]) ? -max_err_key[1] : 0.0;
   Diagnostics d;
   d.mass = sum[0];
   d.momentum = {sum[1], sum[2], sum[3]};
@@ -87,6 +97,9 @@ class Simulation {
       throw c.error("method.c0",
                     "no speed of sound can be derived (no gravity, no initial velocity)",
                     "method.c0 > 0 or time.dt");
+    watch_margin_ = resolved_.support + (c.walls.any() ? c.walls.layers * c.dx : 0.0);
+    if (rank_ == 0)
+      for (const auto& w : resolved_warnings(c, resolved_)) std::fprintf(stderr, "%s\n", w.c_str());
     phases_ = build_phases<D>(c, resolved_);
     for (const auto& phase : phases_) {
       ghost_fields_ |= phase->reads();
@@ -101,7 +114,7 @@ class Simulation {
   }
 
   int run() {
-    std::filesystem::create_directories(options_.output_dir);
+    prepare_output_dir();
     const std::size_t t_migrate = timers_.section("migrate");
     const std::size_t t_halo = timers_.section("halo");
     const std::size_t t_neigh = timers_.section("neighbours");
@@ -178,8 +191,23 @@ class Simulation {
 
       // Diagnostics of the state the phases just evaluated (positions of this step).
       Diagnostics diag;
-      timers_.time(t_diag, [&] { diag = diagnose(comm_, particles_, case_, phases_); });
-      if (!st.first) st.first = diag;
+      std::string diverged;  // the watchdog: a diverged state is reported, never written
+      timers_.time(t_diag, [&] {
+        double worst = 0.0;
+        diag = diagnose(
+            comm_, particles_, case_, phases_, [&](std::size_t i) { return watchdog_key(i); },
+            worst);
+        if (!st.first) st.first = diag;
+        diverged = watchdog(diag, *st.first, worst);
+      });
+      if (!diverged.empty()) {
+        if (rank_ == 0)
+          std::fprintf(stderr, "error: the run diverged at step %lld, t = %.6g s: %s\n",
+                       static_cast<long long>(st.step), st.time, diverged.c_str());
+        status_ = "diverged";
+        status_reason_ = diverged;
+        break;
+      }
       st.max_density_error = std::max(st.max_density_error, diag.max_density_error);
       st.last = diag;
 
@@ -220,12 +248,143 @@ class Simulation {
     }
     const double wall = MPI_Wtime() - wall0;
     RunReport report = make_report(st.step, st.time, wall, *st.first, st.max_density_error);
+    report.status = status_;
+    report.status_reason = status_reason_;
     write_summary(comm_, options_.output_dir / "summary.json", report);
     if (rank_ == 0 && options_.progress) print_report(stdout, report);
-    return 0;
+    return status_ == "completed" ? 0 : kExitDiverged;
   }
 
  private:
+  /// Whether `name` is a file a run writes (what --overwrite removes from an earlier run).
+  static bool run_file(const std::string& name) {
+    auto starts = [&](const char* p) { return name.rfind(p, 0) == 0; };
+    auto ends = [&](const char* p) {
+      const std::string s(p);
+      return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+    };
+    return (starts("snapshot_") && (ends(".h5") || ends(".xmf") || ends(".tmp"))) ||
+           starts("checkpoint_") || name == "series.xmf" || name == "walls.xmf" ||
+           name == "summary.json" || name == "summary.json.tmp";
+  }
+
+  /// Makes the output folder ready before anything is written: a missing folder is created, an
+  /// empty one used; one an earlier run owns (its kRunMarker) is used only with --overwrite,
+  /// which first removes that run's files; anything else is refused. Collective: rank 0
+  /// decides, every rank throws the same CaseError (exit status 2, nothing written).
+  void prepare_output_dir() {
+    namespace fs = std::filesystem;
+    const fs::path dir = options_.output_dir;
+    char refusal[512] = {0};
+    if (rank_ == 0) {
+      std::error_code ec;
+      std::string why;
+      if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+        why = "it exists and is not a folder";
+      } else if (fs::exists(dir, ec)) {
+        bool ours = fs::exists(dir / kRunMarker, ec), other = false, earlier = false;
+        for (const auto& entry : fs::directory_iterator(dir, ec)) {
+          const std::string name = entry.path().filename().string();
+          if (name == kRunMarker) continue;
+          (run_file(name) ? earlier : other) = true;
+        }
+        if (other && !ours)
+          why = "it holds files that are not a hybridsph run's";
+        else if (earlier && !options_.overwrite)
+          why = "it holds an earlier run's output (--overwrite replaces it)";
+        else if (earlier)
+          for (const auto& entry : fs::directory_iterator(dir, ec))
+            if (run_file(entry.path().filename().string())) fs::remove(entry.path(), ec);
+      }
+      if (why.empty()) {
+        fs::create_directories(dir, ec);
+        std::ofstream marker(dir / kRunMarker);
+        marker << "A hybridsph run's output folder: hybridsph --overwrite may delete the files "
+                  "a run writes here.\n";
+        if (!marker) why = "it cannot be written (" + ec.message() + ")";
+      }
+      std::snprintf(refusal, sizeof refusal, "%s", why.c_str());
+    }
+    MPI_Bcast(refusal, sizeof refusal, MPI_CHAR, 0, comm_);
+    if (refusal[0] != 0)
+      throw CaseError("--output", 0,
+                      "error: --output " + dir.string() +
+                          ": the folder cannot be used: " + refusal +
+                          "; expected a new or empty folder, or --overwrite for an earlier "
+                          "run's folder");
+  }
+
+  // The watchdog's per-particle triggers, in this order of priority, as keys code * 2^40 + id
+  // (exact in a double, and the smallest one names the first trigger of the lowest id).
+  enum WatchCode : long long { kNonFinite = 1, kOutside = 2, kTooFast = 3 };
+  static constexpr long long kIdRange = 1LL << 40;
+
+  /// A speed no particle of a healthy run reaches (Resolved::speed_bound, from the method).
+  double speed_limit() const { return resolved_.speed_bound; }
+
+  /// 0 for a healthy local fluid particle, else its watchdog key: a non-finite position,
+  /// velocity or acceleration; outside the domain by more than the wall thickness plus one
+  /// support radius on a non-periodic axis; faster than speed_limit().
+  double watchdog_key(std::size_t i) const {
+    if (particles_.kind[i] != Kind::Fluid) return 0.0;
+    const Vec<D>& x = particles_.x[i];
+    long long code = 0;
+    if (!x.allFinite() || !particles_.v[i].allFinite() || !particles_.a[i].allFinite()) {
+      code = kNonFinite;
+    } else {
+      const double margin = watch_margin_;
+      for (int k = 0; k < D; ++k)
+        if (!case_.periodic[k] && (x[k] < grid_.lo()[k] - margin || x[k] > grid_.hi()[k] + margin))
+          code = kOutside;
+      const double v_limit = speed_limit();
+      if (code == 0 && v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
+        code = kTooFast;
+    }
+    return code == 0 ? 0.0 : static_cast<double>(code * kIdRange + particles_.id[i]);
+  }
+
+  /// The watchdog's verdict on the state the phases just evaluated: "" or what went wrong, the
+  /// same text on every rank (collective only when something did). `worst` is the smallest
+  /// watchdog key over all ranks (0: none). Besides the per-particle triggers: the energy
+  /// budget grown past its start by more than the larger of the initial kinetic energy plus
+  /// M v_ref^2 / 2 and |E(0)| (physical runs lose energy to viscosity or book it as heat).
+  std::string watchdog(const Diagnostics& d, const Diagnostics& first, double worst) const {
+    if (worst > 0) {
+      const auto key = static_cast<long long>(worst);
+      const long long code = key / kIdRange, id = key % kIdRange;
+      // The particle's position and speed, from the rank that holds it.
+      std::array<double, 4> where{0, 0, 0, 0};
+      for (std::size_t i = 0; i < particles_.n_local; ++i)
+        if (particles_.kind[i] == Kind::Fluid && particles_.id[i] == id) {
+          const auto x3 = to3<D>(particles_.x[i]);
+          where = {x3[0], x3[1], x3[2], particles_.v[i].norm()};
+        }
+      MPI_Allreduce(MPI_IN_PLACE, where.data(), 4, MPI_DOUBLE, MPI_SUM, comm_);
+      char buf[400];
+      const char* what = code == kNonFinite ? "a non-finite position, velocity or acceleration"
+                         : code == kOutside ? "it left the domain"
+                                            : "its speed exceeds the watchdog's bound";
+      std::snprintf(buf, sizeof buf,
+                    "fluid particle %lld: %s (position (%.4g, %.4g, %.4g) m, speed %.4g m/s; "
+                    "speed bound %.4g m/s); reduce time.dt or time.cfl",
+                    id, what, where[0], where[1], where[2], where[3], speed_limit());
+      return buf;
+    }
+    const double e0 = first.total(), e = d.total();
+    const double fluid_mass = resolved_.fluid_mass;
+    const double scale = std::max(
+        first.kinetic + 0.5 * fluid_mass * resolved_.v_ref * resolved_.v_ref, std::abs(e0));
+    if (!std::isfinite(e) || (scale > 0 && e - e0 > scale)) {
+      char buf[300];
+      std::snprintf(buf, sizeof buf,
+                    "the energy budget grew from %.6g J to %.6g J (bound: +%.4g J); reduce "
+                    "time.dt or time.cfl",
+                    e0, e, scale);
+      return buf;
+    }
+    return "";
+  }
+
   void set_up_domain() {
     grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi), resolved_.support,
                         case_.periodic);
@@ -468,13 +627,48 @@ class Simulation {
   Timers timers_;
   std::vector<SnapshotInfo> snapshots_;
   LoopState state_;
+  std::string status_ = "completed", status_reason_;
+  double watch_margin_ = 0.0;  ///< watchdog: how far outside the domain a particle may go  ///<
+                               ///< "diverged": the watchdog stopped it
   StepCounters counters_;
   double pairs_ = 0.0;
 };
 
 }  // namespace
 
+double memory_bound_per_rank(MPI_Comm comm, const RunOptions& options) {
+  if (options.max_memory_per_rank > 0) return options.max_memory_per_rank;
+  MPI_Comm node;
+  MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int on_node = 1;
+  MPI_Comm_size(node, &on_node);
+  MPI_Comm_free(&node);
+  const double physical =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  // The same bound on every rank (nodes may differ): the smallest.
+  double bound = physical / on_node;
+  MPI_Allreduce(MPI_IN_PLACE, &bound, 1, MPI_DOUBLE, MPI_MIN, comm);
+  return bound;
+}
+
+void check_memory(const Case& c, int ranks, double bound) {
+  const double particles = estimate_particles(c);
+  const double per_rank = particles * kBytesPerParticle / ranks;
+  if (per_rank <= bound) return;
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "the scene holds about %.3g particles (fluid and wall): about %.3g GB per rank on "
+                "%d rank%s (%.0f bytes per particle), above the bound of %.3g GB per rank",
+                particles, per_rank / 1e9, ranks, ranks > 1 ? "s" : "", kBytesPerParticle,
+                bound / 1e9);
+  throw c.error("resolution.dx", buf,
+                "a scene that fits: a larger dx, more ranks or --max-memory GB per rank");
+}
+
 int run_case(MPI_Comm comm, const Case& c, const RunOptions& options) {
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  check_memory(c, ranks, memory_bound_per_rank(comm, options));
   switch (c.dimension) {
     case 1:
       return Simulation<1>(comm, c, options).run();

@@ -140,6 +140,11 @@ struct Case {
   /// at `key` or, when the case left it at its default, at the nearest enclosing entry.
   CaseError error(const std::string& key, const std::string& problem,
                   const std::string& expected) const;
+  /// A warning line for a problem found after parsing, located like error().
+  std::string warning(const std::string& key, const std::string& problem,
+                      const std::string& advice) const;
+  /// Where `key` (or its nearest enclosing entry) was given: "FILE:LINE" or "--set KEY", line.
+  std::pair<std::string, int> location(const std::string& key) const;
   /// One line per accepted but questionable setting (e.g. a hybrid parameter outside the paper's
   /// stable range), formatted like an error ("warning: FILE:LINE: KEY: ..."); the CLI prints them.
   std::vector<std::string> warnings;

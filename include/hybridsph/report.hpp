@@ -47,6 +47,8 @@ class StepCounters {
 
 struct RunReport {
   std::string case_name, method, decomposition;
+  std::string status = "completed";  ///< or "diverged" (the watchdog stopped the run)
+  std::string status_reason;         ///< what the watchdog found
   int dimension = 0, ranks = 1, snapshots = 0;
   std::int64_t steps = 0, n_fluid = 0, n_wall = 0;
   double time = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;

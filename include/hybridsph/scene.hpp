@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace hybridsph {
 
@@ -23,12 +24,28 @@ struct Resolved {
   double free_fall_speed = 0.0;    ///< sqrt(2 g H) from gravity and the fluid height [m/s]
   double v_ref = 0.0;              ///< reference speed [m/s]
   double c0 = 0.0;                 ///< speed of sound [m/s] (liquid methods)
-  double dt = 0.0;                 ///< fixed dt, or the CFL dt of the fluid at rest
+  /// A speed no particle of a healthy run reaches [m/s] (the watchdog's bound; 0: none). The
+  /// method's room may set it; otherwise twice the larger of c0 and 10 v_ref.
+  double speed_bound = 0.0;
+  double dt = 0.0;      ///< fixed dt, or the CFL dt of the fluid at rest
+  double cfl_dt = 0.0;  ///< the CFL dt of the fluid at rest (also with a fixed dt)
   bool cfl = false;
   double fluid_mass = 0.0;
 };
 
 Resolved resolve(const Case& c);
+
+/// The particle count of the scene estimated from volumes (one particle per dx^D), without
+/// generating it: cheap for any size, used to refuse a scene before anything is allocated.
+double estimate_particles(const Case& c);
+
+/// Memory per particle (fluid or wall) of a run, measured on the 3D and 2D dam breaks
+/// (peak resident set net of the process's baseline, docs/benchmarks.md); the estimate behind
+/// the memory check of a run.
+inline constexpr double kBytesPerParticle = 1400.0;
+
+/// Warnings about resolved numbers (a fixed dt above the CFL step), formatted like the parser's.
+std::vector<std::string> resolved_warnings(const Case& c, const Resolved& r);
 
 /// One generated particle. Ids are sequential per kind in generation order, which is the same
 /// on every rank.

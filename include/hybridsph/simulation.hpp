@@ -14,10 +14,31 @@ namespace hybridsph {
 struct RunOptions {
   std::filesystem::path output_dir = "out";
   bool progress = true;  ///< header, progress lines (at most one a second) and summary on rank 0
+  /// Refuse a scene whose memory estimate per rank exceeds this many bytes; 0: the node's
+  /// physical memory shared by the ranks on the node.
+  double max_memory_per_rank = 0.0;
+  /// Use an output folder that holds an earlier run, removing that run's files first. Without
+  /// it such a folder is refused; a folder with other files is refused either way.
+  bool overwrite = false;
 };
 
-/// Runs the case on `comm`; returns 0 on success. Throws CaseError for input that only the
-/// set-up can reject (identically on every rank), std::exception for run-time failures.
+/// The file that marks a folder as a hybridsph run's output (what --overwrite may clear).
+inline constexpr const char* kRunMarker = ".hybridsph-run";
+
+/// The exit status of a run the watchdog stopped (bad input is 2).
+inline constexpr int kExitDiverged = 3;
+
+/// Runs the case on `comm`; returns 0 on success, kExitDiverged when the watchdog stopped it
+/// (its message printed by rank 0, summary.json with "status": "diverged"). Throws CaseError for
+/// input that only the set-up can reject (identically on every rank), std::exception for run-time
+/// failures.
 int run_case(MPI_Comm comm, const Case& c, const RunOptions& options);
+
+/// The memory bound per rank that applies to `options` on `comm` [bytes] (collective).
+double memory_bound_per_rank(MPI_Comm comm, const RunOptions& options);
+
+/// Refuses (CaseError at resolution.dx) a scene whose estimated memory per rank, from
+/// estimate_particles() and kBytesPerParticle, exceeds `bound` bytes; nothing is allocated.
+void check_memory(const Case& c, int ranks, double bound);
 
 }  // namespace hybridsph

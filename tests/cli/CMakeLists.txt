@@ -6,3 +6,12 @@ add_test(NAME cli_bad_input
                  -- ${HYBRIDSPH_MPIEXEC})
 set_tests_properties(cli_bad_input PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                               PROCESSORS 2 TIMEOUT 600)
+
+# Runs that must fail cleanly: a diverged run (watchdog: exit 3, summary status), a used or
+# foreign output folder (refused; --overwrite), a full disk. See check_run_failures.py.
+add_test(NAME cli_run_failures
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_run_failures.py
+                 --binary $<TARGET_FILE:hybridsph> --cases ${HYBRIDSPH_SOURCE_DIR}/cases --ranks 2
+                 -- ${HYBRIDSPH_MPIEXEC})
+set_tests_properties(cli_run_failures PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
+                                                 PROCESSORS 2 TIMEOUT 600)

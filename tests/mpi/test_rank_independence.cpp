@@ -110,10 +110,12 @@ effects: {gravity: [0, 0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 }
 
 // 1D gas (Sod-like states, equal masses), the energy equation and conductivity across ranks.
+// The domain leaves room for the end particles that expand into vacuum (the watchdog stops a
+// run whose particles leave the domain).
 TEST(RankIndependenceTest, ShockTube1DBitwise) {
   expect_same_positions(R"(
 dimension: 1
-domain: {lo: [-1.0], hi: [1.0]}
+domain: {lo: [-1.5], hi: [1.5]}
 resolution: {dx: 0.01}
 kernel: {type: cubic, support: 2.4}
 fluid:

@@ -41,7 +41,7 @@ set_tests_properties(paraview_open_series PROPERTIES
 set(PARAVIEW_RUN_DIR ${CMAKE_CURRENT_BINARY_DIR}/tiny_dam_break)
 add_test(NAME paraview_solver_run
          COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:hybridsph>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/tiny_dam_break.yaml --output ${PARAVIEW_RUN_DIR} --quiet)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/tiny_dam_break.yaml --output ${PARAVIEW_RUN_DIR} --quiet --overwrite)
 set_tests_properties(paraview_solver_run PROPERTIES
   LABELS paraview ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 120
   FIXTURES_SETUP paraview_solver)

@@ -20,7 +20,7 @@ def main():
     finals = []
     for ranks in ("1", n):
         out = os.path.join(outdir, f"np{ranks}")
-        cmd = [mpiexec, "--oversubscribe", "-n", ranks, binary, case, "--output", out, "--quiet"] + extra
+        cmd = [mpiexec, "--oversubscribe", "-n", ranks, binary, case, "--output", out, "--quiet", "--overwrite"] + extra
         subprocess.run(cmd, env=env, check=True)
         finals.append(sorted(glob.glob(os.path.join(out, "snapshot_*.h5")))[-1])
     a, b = (h5py.File(f, "r") for f in finals)

@@ -41,6 +41,9 @@ class Gas : public MethodOf<Gas> {
       cmax = std::max(cmax, std::sqrt(p.gamma * block.pressure.value_or(0.0) / rho));
     }
     r.c0 = cmax;
+    // A gas expanding into vacuum reaches its escape speed 2 c / (gamma - 1) (Toro 2009,
+    // section 4.3.3): twice that plus the sound speed and the fastest block bound the run.
+    r.speed_bound = 2.0 * (cmax * (1.0 + 2.0 / (p.gamma - 1.0)) + r.initial_speed);
   }
   template <int D>
   PhaseList<D> build(const Case& c, const Resolved& r) const {
