@@ -9,10 +9,22 @@ set(HYBRIDSPH_MPI_ENV
 set(HYBRIDSPH_MPIEXEC ${MPIEXEC_EXECUTABLE} --oversubscribe)
 set(HYBRIDSPH_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 
+# Test oracles: exact reference solutions the tests compare against (the exact Riemann solver,
+# Toro 2009 ch. 4). Not part of the solver library: the hybridsph binary never contains them.
+add_library(hybridsph_oracles STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/riemann.cpp)
+target_include_directories(hybridsph_oracles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hybridsph_oracles PRIVATE hybridsph_warnings)
+# ... checked on the solver library and the binary: no symbol of the oracles' namespace.
+add_test(NAME solver_without_oracles
+         COMMAND sh -c "! nm -C \"$1\" \"$2\" | grep 'hybridsph::riemann'" sh
+                 $<TARGET_FILE:hybridsph_core> $<TARGET_FILE:hybridsph>)
+set_tests_properties(solver_without_oracles PROPERTIES LABELS unit)
+
 # Serial unit tests: one binary, every test discovered by ctest. Label: unit.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/unit_main.cpp)
-target_link_libraries(unit_tests PRIVATE hybridsph_core hybridsph_warnings GTest::gtest)
+target_link_libraries(unit_tests PRIVATE hybridsph_core hybridsph_oracles hybridsph_warnings
+                                         GTest::gtest)
 target_compile_definitions(unit_tests PRIVATE HYBRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                      DISCOVERY_TIMEOUT 30)

@@ -7,7 +7,8 @@
 foreach(name test_sod test_pcisph_tank test_hybrid)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp
                          ${HYBRIDSPH_SOURCE_DIR}/tests/mpi/mpi_main.cpp)
-  target_link_libraries(${name} PRIVATE hybridsph_core hybridsph_warnings GTest::gtest)
+  target_link_libraries(${name} PRIVATE hybridsph_core hybridsph_oracles hybridsph_warnings
+                                        GTest::gtest)
   target_compile_definitions(${name} PRIVATE HYBRIDSPH_SOURCE_DIR="${HYBRIDSPH_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${HYBRIDSPH_SOURCE_DIR}/tests)
   add_test(NAME ${name}_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:${name}>)

@@ -1,5 +1,5 @@
 // Sod's shock tube (Sod 1978) with the classical compressible SPH of method gas, against the
-// exact Riemann solution (hybridsph/riemann.hpp, Toro 2009 ch. 4) at t = 0.15:
+// exact Riemann solution (tests/support/riemann.hpp, Toro 2009 ch. 4) at t = 0.15:
 //   - EqualMass (cases/sod_equal_mass.yaml, the standard convergence setup): the L1 density
 //     error over x in [-0.4, 0.4] below a bound from the literature, the total energy
 //     conserved, the shock where the exact solution puts it;
@@ -11,8 +11,8 @@
 // named below, never from the measured values: if the physics fails, this test fails.
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
-#include "hybridsph/riemann.hpp"
 #include "hybridsph/simulation.hpp"
+#include "support/riemann.hpp"
 
 #include "support/run_support.hpp"
 

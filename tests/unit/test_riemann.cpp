@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "hybridsph/riemann.hpp"
+#include "support/riemann.hpp"
 
 namespace hybridsph::riemann {
 namespace {

@@ -1,6 +1,6 @@
 // Exact Riemann solver for the ideal-gas Euler equations, after Toro (2009) chapter 4:
 // pressure functions (4.6)-(4.7), Newton iteration for p* (4.44), sampling (section 4.5).
-#include "hybridsph/riemann.hpp"
+#include "support/riemann.hpp"
 
 #include <algorithm>
 #include <cmath>
