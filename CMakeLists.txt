@@ -17,6 +17,9 @@ option(HYBRIDSPH_TESTS "Build the tests" ON)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # nlohmann-json3-dev: summary.json
+find_package(CLI11 2 REQUIRED)          # libcli11-dev: the command line
+find_package(fmt REQUIRED)              # libfmt-dev: formatted messages
 find_package(PkgConfig REQUIRED)
 # Debian's libhdf5-openmpi-dev ships a pkg-config file for the parallel build.
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
@@ -41,11 +44,11 @@ add_library(hybridsph_core STATIC ${HYBRIDSPH_SOURCES})
 target_include_directories(hybridsph_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hybridsph_core PUBLIC HYBRIDSPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hybridsph_core
-  PUBLIC MPI::MPI_CXX Eigen3::Eigen yaml-cpp PkgConfig::HDF5 hybridsph_metis
-  PRIVATE hybridsph_warnings)
+  PUBLIC MPI::MPI_CXX Eigen3::Eigen yaml-cpp PkgConfig::HDF5 hybridsph_metis fmt::fmt
+  PRIVATE nlohmann_json::nlohmann_json hybridsph_warnings)
 
 add_executable(hybridsph src/main.cpp)
-target_link_libraries(hybridsph PRIVATE hybridsph_core hybridsph_warnings)
+target_link_libraries(hybridsph PRIVATE hybridsph_core CLI11::CLI11 hybridsph_warnings)
 
 if(HYBRIDSPH_TESTS)
   enable_testing()

@@ -5,7 +5,8 @@ set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config git
           libopenmpi-dev openmpi-bin libeigen3-dev libhdf5-openmpi-dev libmetis-dev
-          libyaml-cpp-dev libgtest-dev googletest clang-format
+          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+          libgtest-dev googletest clang-format
           python3 python3-numpy python3-h5py)
 for arg in "$@"; do
   case "$arg" in
