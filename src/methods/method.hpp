@@ -9,14 +9,25 @@
 #include "hybridsph/phase.hpp"
 #include "hybridsph/scene.hpp"
 
+#include <cstdint>
 #include <memory>
+#include <string>
 #include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
 
 namespace hybridsph {
+
+/// One method parameter as a snapshot records it: a flag, an integer, a number or a word.
+using ParamValue = std::variant<bool, std::int64_t, double, std::string>;
 
 /// A method's parameters as read from `method:`; each room derives its own struct.
 struct MethodParams {
   virtual ~MethodParams() = default;
+  /// Every parameter as {key without "method.", value}, defaults included. Snapshots record
+  /// them as attributes method.KEY (hybridsph/io/run_attributes.hpp); none unless listed.
+  virtual std::vector<std::pair<std::string, ParamValue>> entries() const { return {}; }
 };
 
 template <int D>

@@ -14,6 +14,14 @@ struct GasParams : MethodParams {
   double av_beta = 2.0;
   bool av_switch = false;     ///< Morris & Monaghan 1997 switch (not implemented: refused)
   double conductivity = 1.0;  ///< artificial conductivity coefficient (0: off)
+  std::vector<std::pair<std::string, ParamValue>> entries() const override {
+    return {{"flavour", std::string(flavour == GasFlavour::Hybrid ? "hybrid" : "classical")},
+            {"gamma", gamma},
+            {"av_alpha", av_alpha},
+            {"av_beta", av_beta},
+            {"av_switch", av_switch},
+            {"conductivity", conductivity}};
+  }
 };
 
 }  // namespace hybridsph

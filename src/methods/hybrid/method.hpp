@@ -16,6 +16,10 @@ struct HybridParams : MethodParams {
   double c0 = 0.0;                       ///< 0: c0 = v_ref / sqrt(eta)
   double v_ref = 0.0;                    ///< 0: sqrt(2 g H)
   bool clamp = true;                     ///< Algorithm 1 on/off
+  std::vector<std::pair<std::string, ParamValue>> entries() const override {
+    return {{"eps", eps},     {"zeta", zeta}, {"alpha", alpha}, {"eta", eta},
+            {"beta1", beta1}, {"c0", c0},     {"v_ref", v_ref}, {"clamp", clamp}};
+  }
 };
 
 namespace hybrid {

@@ -10,6 +10,12 @@ struct WcsphParams : MethodParams {
   double gamma = 7.0;  ///< Tait exponent
   double v_ref = 0.0;  ///< reference speed; 0: sqrt(2 g H) from gravity and fluid height
   bool clamp_negative_pressure = true;
+  std::vector<std::pair<std::string, ParamValue>> entries() const override {
+    return {{"c0", c0},
+            {"gamma", gamma},
+            {"v_ref", v_ref},
+            {"clamp_negative_pressure", clamp_negative_pressure}};
+  }
 };
 
 /// c0 when the case sets none: Mach 0.1 at the reference speed, density variations ~1 %
