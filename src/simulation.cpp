@@ -3,6 +3,8 @@
 #include "hybridsph/decomposition.hpp"
 #include "hybridsph/grid.hpp"
 #include "hybridsph/halo.hpp"
+#include "hybridsph/io/fields.hpp"
+#include "hybridsph/io/run_attributes.hpp"
 #include "hybridsph/kernel.hpp"
 #include "hybridsph/neighbours.hpp"
 #include "hybridsph/output.hpp"
@@ -336,56 +338,12 @@ class Simulation {
   }
 
   void write_output(double time, std::int64_t step) {
-    const bool has_walls = case_.walls.any();
-    std::vector<SnapshotGroup> groups(has_walls ? 2 : 1);
-    groups[0].name = "fluid";
-    groups[0].global_count = resolved_.n_fluid;
-    if (has_walls) {
-      groups[1].name = "wall";
-      groups[1].global_count = resolved_.n_wall;
-    }
-    auto want = [&](std::string_view f) {
-      return std::find(case_.output.fields.begin(), case_.output.fields.end(), f) !=
-             case_.output.fields.end();
-    };
-    // Each output column resolved once to the array it copies: a vector or a scalar field.
-    struct Column {
-      const std::vector<Vec<D>>* vec = nullptr;
-      const std::vector<double>* scalar = nullptr;
-    };
-    for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-      auto& g = groups[gi];
-      const Kind kind = gi == 0 ? Kind::Fluid : Kind::Wall;
-      std::vector<Column> columns;
-      auto add = [&](std::string_view name, Column c) {
-        g.fields.push_back({std::string(name), c.vec ? 3 : 1, {}});
-        columns.push_back(c);
-      };
-      add("position", {&particles_.x, nullptr});
-      if (kind == Kind::Fluid) {
-        if (want("velocity")) add("velocity", {&particles_.v, nullptr});
-        if (want("acceleration")) add("acceleration", {&particles_.a, nullptr});
-        for (Field f :
-             {Field::Density, Field::Pressure, Field::Energy, Field::Clamped, Field::Neighbours})
-          if (particles_.has(f) && want(field_name(f)))
-            add(field_name(f), {nullptr, &particles_.scalar(f)});
-      }
-      if (want("mass")) add("mass", {nullptr, &particles_.m});
-      for (std::size_t i = 0; i < particles_.n_local; ++i) {
-        if (particles_.kind[i] != kind) continue;
-        g.id.push_back(particles_.id[i]);
-        for (std::size_t c = 0; c < columns.size(); ++c) {
-          auto& data = g.fields[c].data;
-          if (columns[c].vec) {
-            const auto v3 = to3<D>((*columns[c].vec)[i]);
-            data.insert(data.end(), v3.begin(), v3.end());
-          } else {
-            data.push_back((*columns[c].scalar)[i]);
-          }
-        }
-      }
-    }
-    SnapshotInfo info{static_cast<int>(snapshots_.size()), time, step, D};
+    // The columns come from the one output table (hybridsph/io/fields.hpp).
+    const auto groups =
+        snapshot_groups(particles_, case_.output.fields, resolved_.n_fluid,
+                        case_.walls.any() ? std::optional(resolved_.n_wall) : std::nullopt);
+    SnapshotInfo info{static_cast<int>(snapshots_.size()), time, step, D,
+                      run_attributes(case_, resolved_)};
     write_snapshot(comm_, options_.output_dir, info, groups);
     snapshots_.push_back(info);
     if (rank_ == 0) write_series(options_.output_dir, snapshots_, groups);

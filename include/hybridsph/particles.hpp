@@ -10,14 +10,14 @@
 
 #include <array>
 #include <cstdint>
-#include <string_view>
 #include <vector>
 
 namespace hybridsph {
 
 enum class Kind : std::uint8_t { Fluid = 0, Wall = 1 };
 
-/// Fields that phases read, write, exchange and output.
+/// Fields that phases read, write, exchange and output (the snapshot columns and their names:
+/// hybridsph/io/fields.hpp).
 enum class Field : unsigned {
   Position,      ///< x (core)
   Velocity,      ///< v (core)
@@ -32,13 +32,6 @@ enum class Field : unsigned {
   Neighbours,    ///< neighbour count
   Count
 };
-
-constexpr std::string_view field_name(Field f) {
-  constexpr std::array<std::string_view, static_cast<unsigned>(Field::Count)> names{
-      "position",     "velocity",   "density",      "pressure", "internal_energy", "du_dt",
-      "acceleration", "accel_prev", "displacement", "clamped",  "neighbours"};
-  return names[static_cast<unsigned>(f)];
-}
 
 /// Whether a field has one value per particle or D.
 constexpr bool is_vector_field(Field f) {

@@ -12,9 +12,13 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
+#include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
+#include "hybridsph/scene.hpp"
+#include "support/run_support.hpp"
 
 namespace hybridsph {
 namespace {
@@ -287,6 +291,81 @@ TEST_F(OutputTest, EmptyGroupIsWrittenWithZeroRows) {
   const fs::path file = write_snapshot(MPI_COMM_WORLD, dir_, {4, 0, 0, 3}, groups);
   EXPECT_EQ(read_snapshot(file, "wall").count, 0);
   expect_group(file, 0, kFluid, fluid_owner_);
+}
+
+TEST_F(OutputTest, RootAttributesRoundTripWithTheirTypes) {
+  const SnapshotInfo info{5,
+                          0.5,
+                          50,
+                          2,
+                          {{"method", std::string("wcsph")},
+                           {"dx", 0.05},
+                           {"n_fluid", std::int64_t{41}},
+                           {"method.gamma", std::string("7")}}};
+  const fs::path file = write_snapshot(MPI_COMM_WORLD, dir_, info, my_groups(true));
+  const SnapshotData data = read_snapshot(file, "fluid");
+  const auto& a = data.attributes;
+  ASSERT_EQ(a.size(), 7u) << "time, step, dimension and the four passed";
+  EXPECT_EQ(std::get<std::string>(a.at("method")), "wcsph");
+  EXPECT_EQ(std::get<double>(a.at("dx")), 0.05);
+  EXPECT_EQ(std::get<std::int64_t>(a.at("n_fluid")), 41);
+  EXPECT_EQ(std::get<std::string>(a.at("method.gamma")), "7");
+  EXPECT_EQ(std::get<double>(a.at("time")), 0.5);
+  EXPECT_EQ(std::get<std::int64_t>(a.at("step")), 50);
+  EXPECT_EQ(std::get<std::int64_t>(a.at("dimension")), 2);
+  expect_group(file, 0, kFluid, fluid_owner_);
+}
+
+TEST_F(OutputTest, AttributesReservedRepeatedOrDifferentPerRankThrowOnEveryRank) {
+  const SnapshotInfo reserved{1, 0, 0, 3, {{"time", 1.0}}};
+  EXPECT_THROW(write_snapshot(MPI_COMM_WORLD, dir_, reserved, my_groups(false)),
+               std::runtime_error);
+  const SnapshotInfo repeated{2, 0, 0, 3, {{"dx", 1.0}, {"dx", 1.0}}};
+  EXPECT_THROW(write_snapshot(MPI_COMM_WORLD, dir_, repeated, my_groups(false)),
+               std::runtime_error);
+  if (num_ranks() > 1) {
+    const SnapshotInfo differs{3, 0, 0, 3, {{"dx", my_rank() == 0 ? 1.0 : 2.0}}};
+    EXPECT_THROW(write_snapshot(MPI_COMM_WORLD, dir_, differs, my_groups(false)),
+                 std::runtime_error);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+// A real run: every snapshot records the method and what the case resolves to. Expected
+// values come from the case file (tests/paraview/tiny_dam_break.yaml: its header derives the
+// counts) and from resolve(), which --validate prints for the same case.
+TEST_F(OutputTest, SolverSnapshotsRecordTheMethodAndItsResolvedParameters) {
+  const Case c =
+      parse_case(std::string(HYBRIDSPH_SOURCE_DIR) + "/tests/paraview/tiny_dam_break.yaml",
+                 {"time.end=0.005", "output.interval=0"});
+  const fs::path run = testing::run_in_temp_dir(c, "attributes");
+  ASSERT_FALSE(run.empty());
+  const Resolved r = resolve(c);
+  for (const char* name : {"snapshot_00000.h5", "snapshot_00001.h5"}) {
+    SCOPED_TRACE(name);
+    const SnapshotData data = read_snapshot(run / name, "fluid");
+    const auto& a = data.attributes;
+    const auto text = [&](const std::string& key) { return std::get<std::string>(a.at(key)); };
+    const auto number = [&](const std::string& key) { return std::get<double>(a.at(key)); };
+    const auto integer = [&](const std::string& key) { return std::get<std::int64_t>(a.at(key)); };
+    EXPECT_EQ(text("method"), "wcsph");               // method.type
+    EXPECT_EQ(integer("dimension"), 2);               // dimension
+    EXPECT_EQ(number("dx"), 0.05);                    // resolution.dx
+    EXPECT_DOUBLE_EQ(number("support"), 2.6 * 0.05);  // kernel.support x dx
+    EXPECT_EQ(integer("n_fluid"), 48);                // 6 x 8
+    EXPECT_EQ(integer("n_wall"), 150);                // (20 + 6) x (12 + 3) - 20 x 12
+    EXPECT_EQ(number("c0"), r.c0);
+    EXPECT_EQ(number("dt"), r.dt);
+    EXPECT_EQ(text("dt_mode"), "cfl");  // time.cfl, no time.dt
+    // Every WCSPH parameter, defaults included (WcsphParams, Becker & Teschner 2007).
+    EXPECT_EQ(number("method.gamma"), 7.0);
+    EXPECT_EQ(number("method.c0"), 0.0);  // not set: derived, the c0 above
+    EXPECT_EQ(number("method.v_ref"), 0.0);
+    EXPECT_EQ(text("method.clamp_negative_pressure"), "true");
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (my_rank() == 0) fs::remove_all(run);
 }
 
 }  // namespace

@@ -1,0 +1,18 @@
+#include "hybridsph/io/fields.hpp"
+
+namespace hybridsph {
+
+std::vector<std::string> output_field_names() {
+  std::vector<std::string> names;
+  for (const auto& f : kSnapshotFields)
+    if (!f.always) names.emplace_back(f.name);
+  return names;
+}
+
+const OutputField* find_output_field(std::string_view name) {
+  for (const auto& f : kSnapshotFields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+}  // namespace hybridsph
