@@ -1,31 +1,16 @@
 #include "hybridsph/report.hpp"
 
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
-#include <numeric>
-#include <sstream>
 
 namespace hybridsph {
 
 namespace {
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string number(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(17) << x;
-  return s.str();
-}
 
 double relative_drift(double now, double then, double scale) {
   return scale > 0 ? (now - then) / scale : 0.0;
@@ -94,73 +79,62 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   double dp = 0.0;
   for (int k = 0; k < 3; ++k) dp += std::pow(b.momentum[k] - a.momentum[k], 2);
 
-  std::ofstream f(path.string() + ".tmp");
-  f << "{\n";
-  f << "  \"case\": " << json_string(r.case_name) << ",\n";
-  f << "  \"method\": " << json_string(r.method) << ",\n";
-  f << "  \"dimension\": " << r.dimension << ",\n";
-  f << "  \"ranks\": " << r.ranks << ",\n";
-  f << "  \"decomposition\": " << json_string(r.decomposition) << ",\n";
-  f << "  \"particles\": {\"fluid\": " << r.n_fluid << ", \"wall\": " << r.n_wall << "},\n";
-  f << "  \"steps\": " << r.steps << ",\n";
-  f << "  \"time\": " << number(r.time) << ",\n";
-  f << "  \"wall_seconds\": " << number(r.wall_seconds) << ",\n";
-  f << "  \"particle_steps_per_second\": " << number(r.particle_steps_per_second) << ",\n";
-  f << "  \"snapshots\": " << r.snapshots << ",\n";
-  f << "  \"phases\": [";
-  for (std::size_t k = 0; k < r.phases.size(); ++k)
-    f << (k ? ", " : "") << json_string(r.phases[k]);
-  f << "],\n";
-  f << "  \"timers\": {\n";
+  // Keys in the order written (ordered_json); numbers that are not finite become null.
+  using Json = nlohmann::ordered_json;
+  Json j;
+  j["case"] = r.case_name;
+  j["method"] = r.method;
+  j["dimension"] = r.dimension;
+  j["ranks"] = r.ranks;
+  j["decomposition"] = r.decomposition;
+  j["particles"] = {{"fluid", r.n_fluid}, {"wall", r.n_wall}};
+  j["steps"] = r.steps;
+  j["time"] = r.time;
+  j["wall_seconds"] = r.wall_seconds;
+  j["particle_steps_per_second"] = r.particle_steps_per_second;
+  j["snapshots"] = r.snapshots;
+  j["phases"] = r.phases;
+  j["timers"] = Json::object();
   for (std::size_t k = 0; k < r.timer_names.size(); ++k)
-    f << "    " << json_string(r.timer_names[k]) << ": {\"max\": " << number(r.timer_max[k])
-      << ", \"mean\": " << number(r.timer_mean[k]) << "}"
-      << (k + 1 < r.timer_names.size() ? "," : "") << "\n";
-  f << "  },\n";
-  f << "  \"counters\": {";
-  std::size_t kc = 0;
+    j["timers"][r.timer_names[k]] = {{"max", r.timer_max[k]}, {"mean", r.timer_mean[k]}};
+  j["counters"] = Json::object();
   for (const auto& [name, c] : r.counters)
-    f << (kc++ ? ",\n" : "\n") << "    " << json_string(name) << ": {\"mean\": " << number(c.mean())
-      << ", \"max\": " << number(c.max) << ", \"total\": " << number(c.total) << "}";
-  f << (r.counters.empty() ? "},\n" : "\n  },\n");
-  f << "  \"communication_share\": " << number(r.comm_share) << ",\n";
-  f << "  \"bytes_sent\": " << number(r.bytes_sent) << ",\n";
-  f << "  \"load_imbalance\": " << number(r.load_imbalance) << ",\n";
-  f << "  \"max_density_error\": " << number(r.max_density_error) << ",\n";
-  f << "  \"final_density_error\": " << number(b.max_density_error) << ",\n";
-  f << "  \"energy\": {\"kinetic\": " << number(b.kinetic) << ", \"gravity\": " << number(b.gravity)
-    << ", \"potential\": " << number(b.potential) << ", \"heat\": " << number(b.heat)
-    << ", \"total\": " << number(b.total()) << ", \"initial_total\": " << number(a.total())
-    << "},\n";
-  f << "  \"drift\": {\"mass\": " << number(relative_drift(b.mass, a.mass, a.mass))
-    << ", \"momentum\": " << number(std::sqrt(dp) / p_scale)
-    << ", \"energy\": " << number(relative_drift(b.total(), a.total(), e_scale)) << "},\n";
-  f << "  \"resolved\": {\"support\": " << number(r.resolved.support)
-    << ", \"expected_neighbours\": " << number(r.resolved.expected_neighbours)
-    << ", \"c0\": " << number(r.resolved.c0) << ", \"v_ref\": " << number(r.resolved.v_ref)
-    << ", \"dt\": " << number(r.resolved.dt) << ", \"cfl\": " << (r.resolved.cfl ? "true" : "false")
-    << "}\n";
-  f << "}\n";
+    j["counters"][name] = {{"mean", c.mean()}, {"max", c.max}, {"total", c.total}};
+  j["communication_share"] = r.comm_share;
+  j["bytes_sent"] = r.bytes_sent;
+  j["load_imbalance"] = r.load_imbalance;
+  j["max_density_error"] = r.max_density_error;
+  j["final_density_error"] = b.max_density_error;
+  j["energy"] = {{"kinetic", b.kinetic}, {"gravity", b.gravity}, {"potential", b.potential},
+                 {"heat", b.heat},       {"total", b.total()},   {"initial_total", a.total()}};
+  j["drift"] = {{"mass", relative_drift(b.mass, a.mass, a.mass)},
+                {"momentum", std::sqrt(dp) / p_scale},
+                {"energy", relative_drift(b.total(), a.total(), e_scale)}};
+  j["resolved"] = {
+      {"support", r.resolved.support}, {"expected_neighbours", r.resolved.expected_neighbours},
+      {"c0", r.resolved.c0},           {"v_ref", r.resolved.v_ref},
+      {"dt", r.resolved.dt},           {"cfl", r.resolved.cfl}};
+
+  std::ofstream f(path.string() + ".tmp");
+  f << j.dump(2) << "\n";
   f.close();
   std::filesystem::rename(path.string() + ".tmp", path);
 }
 
 void print_report(std::FILE* out, const RunReport& r) {
-  std::fprintf(out, "\nsummary: %lld steps to t = %.4g s in %.2f s wall, %.3g particle-steps/s\n",
-               static_cast<long long>(r.steps), r.time, r.wall_seconds,
-               r.particle_steps_per_second);
-  std::fprintf(out, "  %-24s %10s %10s %7s\n", "section", "max [s]", "mean [s]", "share");
+  fmt::print(out, "\nsummary: {} steps to t = {:.4g} s in {:.2f} s wall, {:.3g} particle-steps/s\n",
+             r.steps, r.time, r.wall_seconds, r.particle_steps_per_second);
+  fmt::print(out, "  {:<24} {:>10} {:>10} {:>7}\n", "section", "max [s]", "mean [s]", "share");
   for (std::size_t k = 0; k < r.timer_names.size(); ++k)
-    std::fprintf(out, "  %-24s %10.3f %10.3f %6.1f%%\n", r.timer_names[k].c_str(), r.timer_max[k],
-                 r.timer_mean[k],
-                 r.wall_seconds > 0 ? 100.0 * r.timer_max[k] / r.wall_seconds : 0.0);
-  std::fprintf(out, "  communication %.1f%% of wall time, load imbalance %.3f (max/mean)\n",
-               100.0 * r.comm_share, r.load_imbalance);
+    fmt::print(out, "  {:<24} {:10.3f} {:10.3f} {:6.1f}%\n", r.timer_names[k], r.timer_max[k],
+               r.timer_mean[k], r.wall_seconds > 0 ? 100.0 * r.timer_max[k] / r.wall_seconds : 0.0);
+  fmt::print(out, "  communication {:.1f}% of wall time, load imbalance {:.3f} (max/mean)\n",
+             100.0 * r.comm_share, r.load_imbalance);
   for (const auto& [name, c] : r.counters)
-    std::fprintf(out, "  %-24s mean %.4g per step, max %.4g, total %.4g\n", name.c_str(), c.mean(),
-                 c.max, c.total);
-  std::fprintf(out, "  max density error %.3g %%; energy %.6g J -> %.6g J; mass %.6g kg\n",
-               100.0 * r.max_density_error, r.first.total(), r.last.total(), r.last.mass);
+    fmt::print(out, "  {:<24} mean {:.4g} per step, max {:.4g}, total {:.4g}\n", name, c.mean(),
+               c.max, c.total);
+  fmt::print(out, "  max density error {:.3g} %; energy {:.6g} J -> {:.6g} J; mass {:.6g} kg\n",
+             100.0 * r.max_density_error, r.first.total(), r.last.total(), r.last.mass);
 }
 
 }  // namespace hybridsph
