@@ -3,10 +3,11 @@
 #include "hybridsph/scene.hpp"
 #include "hybridsph/simulation.hpp"
 
+#include <fmt/format.h>
 #include <mpi.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -33,42 +34,56 @@ struct Args {
   bool validate = false, version = false, help = false, quiet = false;
 };
 
-/// Throws std::invalid_argument with a message for the user.
+/// The first problem of the words CLI11 did not take (in command-line order): an unknown
+/// option or a second case file; the case file is set on the way. Empty when there is none.
+std::string sort_extras(const std::vector<std::string>& extras, Args& a) {
+  for (const auto& arg : extras) {
+    if (!arg.empty() && arg[0] == '-') return fmt::format("unknown option '{}'", arg);
+    if (!a.case_file.empty())
+      return fmt::format("more than one case file ('{}', '{}')", a.case_file, arg);
+    a.case_file = arg;
+  }
+  return {};
+}
+
+/// What a CLI11 parse error means in this program's words.
+std::string explain(const CLI::ParseError& e, int argc, char** argv) {
+  const std::string what = e.what();
+  for (const char* flag : {"--output", "--set"})
+    if (what.rfind(std::string(flag) + ":", 0) == 0) return fmt::format("{} needs a value", flag);
+  // "NAME was given a disallowed flag override": --NAME=VALUE for a flag that takes none.
+  const std::string name = what.substr(0, what.find(' '));
+  for (int k = 1; k < argc; ++k)
+    if (std::string(argv[k]).rfind("--" + name + "=", 0) == 0)
+      return fmt::format("unknown option '{}'", argv[k]);
+  return what;
+}
+
+/// Throws std::invalid_argument with a message for the user. The options are CLI11's; the
+/// words it does not take are the case file or mistakes, reported in command-line order.
 Args parse_args(int argc, char** argv) {
   Args a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    auto value = [&](const char* flag) {
-      if (k + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
-      return std::string(argv[++k]);
-    };
-    if (arg == "--output" || arg == "-o") {
-      a.output = value("--output");
-    } else if (arg.rfind("--output=", 0) == 0) {
-      a.output = arg.substr(9);
-    } else if (arg == "--set") {
-      a.overrides.push_back(value("--set"));
-    } else if (arg.rfind("--set=", 0) == 0) {
-      a.overrides.push_back(arg.substr(6));
-    } else if (arg == "--validate") {
-      a.validate = true;
-    } else if (arg == "--quiet") {
-      a.quiet = true;
-    } else if (arg == "--version") {
-      a.version = true;
-    } else if (arg == "--help" || arg == "-h") {
-      a.help = true;
-    } else if (!arg.empty() && arg[0] == '-') {
-      throw std::invalid_argument("unknown option '" + arg + "'");
-    } else if (a.case_file.empty()) {
-      a.case_file = arg;
-    } else {
-      throw std::invalid_argument("more than one case file ('" + a.case_file + "', '" + arg + "')");
-    }
+  CLI::App app;
+  app.set_help_flag();  // --help prints kUsage, below
+  app.allow_extras();
+  app.add_option("-o,--output", a.output)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--set", a.overrides)->allow_extra_args(false);  // one value per --set
+  app.add_flag("--validate", a.validate)->disable_flag_override();
+  app.add_flag("--quiet", a.quiet)->disable_flag_override();
+  app.add_flag("--version", a.version)->disable_flag_override();
+  app.add_flag("-h,--help", a.help)->disable_flag_override();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // The words before the failing one come first, as they come first on the command line.
+    const std::string earlier = sort_extras(app.remaining(), a);
+    throw std::invalid_argument(earlier.empty() ? explain(e, argc, argv) : earlier);
   }
+  if (const std::string error = sort_extras(app.remaining(), a); !error.empty())
+    throw std::invalid_argument(error);
   for (const auto& o : a.overrides)
     if (o.find('=') == std::string::npos)
-      throw std::invalid_argument("--set '" + o + "': expected key.path=value");
+      throw std::invalid_argument(fmt::format("--set '{}': expected key.path=value", o));
   if (!a.help && !a.version && a.case_file.empty())
     throw std::invalid_argument("no case file given");
   return a;
@@ -76,20 +91,19 @@ Args parse_args(int argc, char** argv) {
 
 void print_resolved(const hybridsph::Case& c) {
   const auto r = hybridsph::resolve(c);
-  std::printf("case %s (%s): valid\n", c.name.c_str(), c.source.c_str());
-  std::printf("  dimension %d, method %s, kernel %s with support %.4g m (%.3g dx)\n", c.dimension,
-              c.method.type.c_str(), hybridsph::to_string(c.kernel.kind), r.support,
-              c.kernel.support);
-  std::printf("  particles: %lld fluid (%.6g kg), %lld wall\n", static_cast<long long>(r.n_fluid),
-              r.fluid_mass, static_cast<long long>(r.n_wall));
-  std::printf("  expected neighbours (interior, rest lattice): %.0f\n", r.expected_neighbours);
-  std::printf("  reference speed %.4g m/s, speed of sound %.4g m/s\n", r.v_ref, r.c0);
+  fmt::print("case {} ({}): valid\n", c.name, c.source);
+  fmt::print("  dimension {}, method {}, kernel {} with support {:.4g} m ({:.3g} dx)\n",
+             c.dimension, c.method.type, hybridsph::to_string(c.kernel.kind), r.support,
+             c.kernel.support);
+  fmt::print("  particles: {} fluid ({:.6g} kg), {} wall\n", r.n_fluid, r.fluid_mass, r.n_wall);
+  fmt::print("  expected neighbours (interior, rest lattice): {:.0f}\n", r.expected_neighbours);
+  fmt::print("  reference speed {:.4g} m/s, speed of sound {:.4g} m/s\n", r.v_ref, r.c0);
   if (r.cfl)
-    std::printf("  dt: CFL %.3g, %.4g s at rest, about %.0f steps to t = %.4g s\n", c.time.cfl,
-                r.dt, r.dt > 0 ? c.time.end / r.dt : 0.0, c.time.end);
+    fmt::print("  dt: CFL {:.3g}, {:.4g} s at rest, about {:.0f} steps to t = {:.4g} s\n",
+               c.time.cfl, r.dt, r.dt > 0 ? c.time.end / r.dt : 0.0, c.time.end);
   else
-    std::printf("  dt: fixed %.4g s, %.0f steps to t = %.4g s\n", r.dt, c.time.end / r.dt,
-                c.time.end);
+    fmt::print("  dt: fixed {:.4g} s, {:.0f} steps to t = {:.4g} s\n", r.dt, c.time.end / r.dt,
+               c.time.end);
 }
 
 }  // namespace
@@ -102,13 +116,13 @@ int main(int argc, char** argv) {
   try {
     const Args args = parse_args(argc, argv);
     if (args.help || args.version) {
-      if (rank == 0) std::printf("%s", args.help ? kUsage : "hybridsph " HYBRIDSPH_VERSION "\n");
+      if (rank == 0) fmt::print("{}", args.help ? kUsage : "hybridsph " HYBRIDSPH_VERSION "\n");
     } else {
       // Every rank reads and checks the case: they reach the same verdict, and rank 0 alone
       // speaks. Nothing is written before the case is known to be good.
       const hybridsph::Case c = hybridsph::parse_case(args.case_file, args.overrides);
       if (rank == 0)
-        for (const auto& w : c.warnings) std::fprintf(stderr, "%s\n", w.c_str());
+        for (const auto& w : c.warnings) fmt::print(stderr, "{}\n", w);
       if (args.validate) {
         if (rank == 0) print_resolved(c);
       } else {
@@ -119,14 +133,14 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const hybridsph::CaseError& e) {
-    if (rank == 0) std::fprintf(stderr, "%s\n", e.what());
+    if (rank == 0) fmt::print(stderr, "{}\n", e.what());
     status = 2;
   } catch (const std::invalid_argument& e) {
     // Command-line errors and set-up errors that every rank detects alike.
-    if (rank == 0) std::fprintf(stderr, "error: %s\n%s", e.what(), kUsage);
+    if (rank == 0) fmt::print(stderr, "error: {}\n{}", e.what(), kUsage);
     status = 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error on rank %d: %s\n", rank, e.what());
+    fmt::print(stderr, "error on rank {}: {}\n", rank, e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   MPI_Finalize();

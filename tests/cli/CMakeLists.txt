@@ -6,3 +6,10 @@ add_test(NAME cli_bad_input
                  -- ${HYBRIDSPH_MPIEXEC})
 set_tests_properties(cli_bad_input PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                               PROCESSORS 2 TIMEOUT 600)
+
+# The command line itself: messages, exit statuses and the --help text (check_command_line.py).
+add_test(NAME cli_command_line
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_command_line.py
+                 --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml)
+set_tests_properties(cli_command_line PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
+                                                 TIMEOUT 300)
