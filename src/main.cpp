@@ -7,6 +7,7 @@
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -34,10 +35,37 @@ struct Args {
   bool validate = false, version = false, help = false, quiet = false;
 };
 
+// CLI11 reads "-ofoo" as "-o foo" and "--set=" as a --set without its value, where this
+// program reads an unknown option '-ofoo' and an empty value. Such words reach CLI11 marked, as
+// plain words it does not interpret, and are unmarked afterwards.
+constexpr char kMark = '\x1f';
+
+std::vector<std::string> marked_words(int argc, char** argv) {
+  std::vector<std::string> words;
+  for (int k = 1; k < argc; ++k) {
+    const std::string arg = argv[k];
+    if (arg == "--set=" || arg == "--output=") {
+      words.push_back(arg.substr(0, arg.size() - 1));
+      words.push_back(std::string(1, kMark));
+    } else if (arg.size() > 2 && arg[0] == '-' && arg[1] != '-') {
+      words.push_back(kMark + arg);
+    } else {
+      words.push_back(arg);
+    }
+  }
+  return words;
+}
+
+std::string unmarked(std::string word) {
+  if (!word.empty() && word[0] == kMark) word.erase(0, 1);
+  return word;
+}
+
 /// The first problem of the words CLI11 did not take (in command-line order): an unknown
 /// option or a second case file; the case file is set on the way. Empty when there is none.
 std::string sort_extras(const std::vector<std::string>& extras, Args& a) {
-  for (const auto& arg : extras) {
+  for (const auto& word : extras) {
+    const std::string arg = unmarked(word);
     if (!arg.empty() && arg[0] == '-') return fmt::format("unknown option '{}'", arg);
     if (!a.case_file.empty())
       return fmt::format("more than one case file ('{}', '{}')", a.case_file, arg);
@@ -72,8 +100,10 @@ Args parse_args(int argc, char** argv) {
   app.add_flag("--quiet", a.quiet)->disable_flag_override();
   app.add_flag("--version", a.version)->disable_flag_override();
   app.add_flag("-h,--help", a.help)->disable_flag_override();
+  std::vector<std::string> words = marked_words(argc, argv);
+  std::reverse(words.begin(), words.end());  // CLI11 takes them last first
   try {
-    app.parse(argc, argv);
+    app.parse(words);
   } catch (const CLI::ParseError& e) {
     // The words before the failing one come first, as they come first on the command line.
     const std::string earlier = sort_extras(app.remaining(), a);
@@ -81,6 +111,8 @@ Args parse_args(int argc, char** argv) {
   }
   if (const std::string error = sort_extras(app.remaining(), a); !error.empty())
     throw std::invalid_argument(error);
+  a.output = unmarked(a.output);
+  for (auto& o : a.overrides) o = unmarked(o);
   for (const auto& o : a.overrides)
     if (o.find('=') == std::string::npos)
       throw std::invalid_argument(fmt::format("--set '{}': expected key.path=value", o));

@@ -55,6 +55,9 @@ def main():
         (["--bogus"], "unknown option '--bogus'"),
         ([good, "-x"], "unknown option '-x'"),
         ([good, "--quiet=1"], "unknown option '--quiet=1'"),
+        ([good, "-ofoo"], "unknown option '-ofoo'"),  # no glued short options
+        ([good, "-hq"], "unknown option '-hq'"),
+        ([good, "--set="], "--set '': expected key.path=value"),
         ([good, "--output"], "--output needs a value"),
         ([good, "--set"], "--set needs a value"),
         ([good, "--set", "time.end"], "--set 'time.end': expected key.path=value"),
