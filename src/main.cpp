@@ -1,5 +1,6 @@
 // hybridsph CASE.yaml [--output DIR] [--set key.path=value ...] [--validate] [--version] [--help]
 #include "hybridsph/case.hpp"
+#include "hybridsph/io/snapshot.hpp"
 #include "hybridsph/scene.hpp"
 #include "hybridsph/simulation.hpp"
 
@@ -200,6 +201,10 @@ int main(int argc, char** argv) {
     // Command-line errors and set-up errors that every rank detects alike.
     if (rank == 0) fmt::print(stderr, "error: {}\n{}", e.what(), kUsage);
     status = 2;
+  } catch (const hybridsph::CollectiveError& e) {
+    // Thrown alike on every rank (e.g. a snapshot that cannot be written): said once.
+    if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
+    status = 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error on rank {}: {}\n", rank, e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);

@@ -1,5 +1,7 @@
 #include "collective.hpp"
 
+#include "hybridsph/io/snapshot.hpp"
+
 #include <fmt/format.h>
 
 #include <climits>
@@ -25,7 +27,7 @@ void agree(MPI_Comm comm, const std::string& error) {
   int first = INT_MAX;  // the lowest rank that found a problem
   MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
   if (first == INT_MAX) return;
-  throw std::runtime_error(
+  throw CollectiveError(
       error.empty()
           ? fmt::format("write_snapshot: rank {} rejected the snapshot (see its message)", first)
           : fmt::format("write_snapshot: rank {}: {}", me, error));
@@ -33,7 +35,7 @@ void agree(MPI_Comm comm, const std::string& error) {
 
 void broadcast_error(MPI_Comm comm, std::string error) {
   error = broadcast_string(comm, std::move(error));
-  if (!error.empty()) throw std::runtime_error("write_snapshot: " + error);
+  if (!error.empty()) throw CollectiveError("write_snapshot: " + error);
 }
 
 std::string broadcast_string(MPI_Comm comm, std::string text) {

@@ -12,7 +12,7 @@ namespace hybridsph::io {
 int comm_rank(MPI_Comm comm);
 int comm_size(MPI_Comm comm);
 
-/// Collective: throws std::runtime_error on every rank when any rank has a non-empty `error`,
+/// Collective: throws CollectiveError on every rank when any rank has a non-empty `error`,
 /// naming the lowest such rank.
 void agree(MPI_Comm comm, const std::string& error);
 

@@ -206,7 +206,27 @@ std::filesystem::path write_snapshot(MPI_Comm comm, const std::filesystem::path&
   const fs::path file = dir / (snapshot_stem(info.index) + ".h5");
   fs::path tmp = file;
   tmp += ".tmp";
-  write_hdf5(comm, tmp, info, groups, rows);
+  // Room on the disk, checked before any HDF5 call: a write that fails on one rank inside a
+  // collective HDF5 call would leave the others waiting in it.
+  if (root) {
+    double bytes = 65536.0;  // metadata, attributes
+    for (const auto& group : groups) {
+      int columns = 2;  // id, rank
+      for (const auto& field : group.fields) columns += field.ncomp;
+      bytes += 8.0 * columns * static_cast<double>(group.global_count);
+    }
+    const auto space = fs::space(dir, ec);
+    if (!ec && static_cast<double>(space.available) < 1.1 * bytes)
+      error = fmt::format("no room for {} on its disk ({:.3g} MB free, about {:.3g} MB needed)",
+                          file.string(), static_cast<double>(space.available) / 1e6, bytes / 1e6);
+  }
+  io::broadcast_error(comm, error);
+  try {
+    write_hdf5(comm, tmp, info, groups, rows);
+  } catch (const std::exception&) {
+    if (root) fs::remove(tmp, ec);
+    throw;
+  }
   MPI_Barrier(comm);  // every rank's data is in the closed file before it gets its real name
 
   if (root) {

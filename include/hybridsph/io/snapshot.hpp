@@ -17,11 +17,19 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
 namespace hybridsph {
+
+/// An error every rank of the communicator throws alike (e.g. a snapshot that cannot be
+/// written): rank 0 reports it once, and no rank is left waiting in a collective call.
+class CollectiveError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// One particle field as this rank holds it: `ncomp` values per local row (1 or 3).
 struct SnapshotField {
