@@ -218,7 +218,8 @@ Resolved resolve(const Case& c) {
   c.method.room->resolve(c, r);  // v_ref and c0: the method's defaults
   if (r.speed_bound == 0.0) r.speed_bound = 2.0 * std::max(r.c0, 10.0 * r.v_ref);
   r.cfl = !c.time.dt.has_value();
-  r.cfl_dt = r.c0 + v0 > 0 ? c.time.cfl * r.smoothing / (r.c0 + v0) : 0.0;
+  r.cfl_dt = std::min(r.c0 + v0 > 0 ? c.time.cfl * r.smoothing / (r.c0 + v0) : r.dt_max, r.dt_max);
+  if (!std::isfinite(r.cfl_dt)) r.cfl_dt = 0.0;
   r.dt = r.cfl ? r.cfl_dt : *c.time.dt;
   return r;
 }

@@ -478,7 +478,7 @@ class Simulation {
     const double h = resolved_.smoothing;
     double dt = case_.time.cfl * h / (resolved_.c0 + vmax_amax[0]);
     if (vmax_amax[1] > 0) dt = std::min(dt, case_.time.cfl * std::sqrt(h / vmax_amax[1]));
-    return dt;
+    return std::min(dt, resolved_.dt_max);  // the method's limit (dfsph: no sound speed)
   }
 
   /// Semi-implicit (symplectic) Euler for the fluid; boundary particles stay where they are.

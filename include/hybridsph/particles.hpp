@@ -30,13 +30,14 @@ enum class Field : unsigned {
   Displacement,  ///< predicted displacement dr of the step (hybrid density)
   Clamped,       ///< number of clamped pairs of the particle this step (hybrid)
   Neighbours,    ///< neighbour count
+  DivPressure,   ///< pressure of DFSPH's divergence-free solver (its warm start)
   Count
 };
 
 constexpr std::string_view field_name(Field f) {
   constexpr std::array<std::string_view, static_cast<unsigned>(Field::Count)> names{
       "position",     "velocity",   "density",      "pressure", "internal_energy", "du_dt",
-      "acceleration", "accel_prev", "displacement", "clamped",  "neighbours"};
+      "acceleration", "accel_prev", "displacement", "clamped",  "neighbours",      "div_pressure"};
   return names[static_cast<unsigned>(f)];
 }
 
@@ -84,7 +85,7 @@ class Particles {
   std::vector<Kind> kind;
 
   // Optional fields: empty unless enabled.
-  std::vector<double> rho, p, u, du, clamped, neighbours;
+  std::vector<double> rho, p, u, du, clamped, neighbours, p_div;
   std::vector<Vec<D>> a, a_prev, dr;
 
   std::size_t n_local = 0;  ///< particles [0, n_local) are owned; the rest are ghosts
@@ -143,6 +144,8 @@ class Particles {
         return clamped;
       case Field::Neighbours:
         return neighbours;
+      case Field::DivPressure:
+        return p_div;
       default:
         return m;  // unreachable for scalar fields
     }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct Resolved {
   double speed_bound = 0.0;
   double dt = 0.0;      ///< fixed dt, or the CFL dt of the fluid at rest
   double cfl_dt = 0.0;  ///< the CFL dt of the fluid at rest (also with a fixed dt)
+  /// Largest CFL step, a method's limit: infinite unless its room sets one (a method without
+  /// a sound speed, whose CFL step would grow without bound in a fluid at rest).
+  double dt_max = std::numeric_limits<double>::infinity();
   bool cfl = false;
   double fluid_mass = 0.0;
 };

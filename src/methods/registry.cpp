@@ -7,6 +7,7 @@ namespace hybridsph {
 // Each room defines its accessor in its own method.cpp.
 const MethodRoom& wcsph_method();
 const MethodRoom& pcisph_method();
+const MethodRoom& dfsph_method();
 const MethodRoom& hybrid_method();
 const MethodRoom& gas_method();
 
@@ -14,6 +15,7 @@ const std::vector<const MethodRoom*>& methods() {
   static const std::vector<const MethodRoom*> all{
       &wcsph_method(),
       &pcisph_method(),
+      &dfsph_method(),
       &hybrid_method(),
       &gas_method(),
   };

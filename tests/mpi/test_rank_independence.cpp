@@ -1,6 +1,7 @@
 // "Rank count changes speed, never results": the same case run on all ranks of the test's
 // communicator and on rank 0 alone gives bitwise identical particle positions after 200 steps
-// (walled dam break; fully periodic shear flow, which exercises periodic images across ranks).
+// (walled dam break; fully periodic shear flow, which exercises periodic images across ranks;
+// DFSPH's iterative solvers).
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
@@ -90,6 +91,25 @@ output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
 )",
                         "hybrid_dam");
+}
+
+// DFSPH: both solvers iterate to global error targets (exact integer reductions), with warm
+// starts carried by the particles across migrations.
+TEST(RankIndependenceTest, DfsphDamBreakBitwise) {
+  expect_same_positions(R"(
+dimension: 2
+domain: {lo: [0, 0], hi: [1.2, 0.6]}
+resolution: {dx: 0.02}
+kernel: {type: cubic, support: 2.6}
+fluid: [{box: {lo: [0, 0], hi: [0.3, 0.4]}}]
+walls: {sides: [x-, x+, y-], layers: 3}
+material: {rho0: 1000}
+method: {type: dfsph}
+time: {end: 10, cfl: 0.25, max_steps: 200}
+output: {interval: 100, fields: [velocity, density, pressure]}
+effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
+)",
+                        "dfsph_dam");
 }
 
 TEST(RankIndependenceTest, DamBreak3DBitwise) {

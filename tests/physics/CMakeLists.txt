@@ -4,7 +4,9 @@
 #   test_sod           gas, Sod shock tube vs the exact Riemann solution (cases/sod_*.yaml)
 #   test_pcisph_tank   pcisph, hydrostatic tank: density error, bottom pressure, containment
 #   test_hybrid        hybrid, hydrostatic tank and closed-box energy budget (known failures)
-foreach(name test_sod test_pcisph_tank test_hybrid)
+#   test_dfsph         dfsph, hydrostatic tank and dam-break surge front (the full-resolution
+#                      front is its own entry, label slow)
+foreach(name test_sod test_pcisph_tank test_hybrid test_dfsph)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp
                          ${HYBRIDSPH_SOURCE_DIR}/tests/mpi/mpi_main.cpp)
   target_link_libraries(${name} PRIVATE hybridsph_core hybridsph_warnings GTest::gtest)
@@ -29,3 +31,11 @@ add_test(NAME test_sod_hybrid_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FIL
 set_tests_properties(test_sod_hybrid_np2 PROPERTIES
   LABELS "physics;known_failure" ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 600
   WILL_FAIL TRUE)
+
+# DFSPH: the dam-break surge front at the case's resolution takes several minutes on 2 ranks.
+set_tests_properties(test_dfsph_np2 PROPERTIES
+  ENVIRONMENT "${HYBRIDSPH_MPI_ENV};GTEST_FILTER=-DfsphTest.DamBreakSurgeFrontFull")
+add_test(NAME test_dfsph_full_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_dfsph>
+                                          --gtest_filter=DfsphTest.DamBreakSurgeFrontFull)
+set_tests_properties(test_dfsph_full_np2 PROPERTIES
+  LABELS "physics;slow" ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 1800)

@@ -577,7 +577,7 @@ TEST(CaseErrors, MissingNestedKeyNamesParentLine) {
   expect_error(yaml, "time.end", line_of(yaml, "time:"), "required key is missing");
   yaml = with(kGood, "  type: hybrid\n", "");
   expect_error(yaml, "method.type", line_of(yaml, "method:"),
-               "expected one of wcsph, pcisph, hybrid, gas");
+               "expected one of wcsph, pcisph, dfsph, hybrid, gas");
 }
 
 TEST(CaseErrors, MissingKeyInSecondFluidBlock) {

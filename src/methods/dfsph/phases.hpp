@@ -1,0 +1,380 @@
+// Divergence-free SPH (Bender & Koschier 2015, "Divergence-free smoothed particle
+// hydrodynamics", SCA; the 2017 TVCG version "Divergence-free SPH for incompressible and
+// viscous fluids"), written after SPlisHSPlasH's TimeStepDFSPH. Two solvers act on the
+// velocities only, at the positions of the step's neighbour search, with the kernel values
+// cached in the neighbour list:
+//
+//   divergence-free solver (DfsphDivergencePhase, hook pre-force: right after the neighbour
+//     search at the new positions, before the non-pressure forces): corrects v so that the
+//     density does not change, D rho / Dt = 0;
+//   constant-density solver (DfsphDensityPhase, hook pressure-solve: after viscosity and gravity):
+//     predicts v* = v + dt a_nonp and corrects it so that the density predicted for the end of
+//     the step, rho* = rho + dt D rho / Dt (v*), is rho0; it then sets a so that the stepper's
+//     symplectic Euler update (v += dt a, x += dt v) reproduces the corrected v*.
+//
+// With the volumes V_j = m_j / rho0 (walls: m_b = rho0 Psi_b, so V_b = Psi_b, Akinci et al.
+// 2012) and grad W_ij = grad_i W(x_i - x_j), for every fluid particle i:
+//   rho_i   = sum_j m_j W_ij (i, fluid and walls)                         summation density
+//   alpha_i = 1 / (|sum_j V_j grad W_ij|^2 + sum_{j fluid} V_i V_j |grad W_ij|^2)   (the paper's
+//             factor, its rho_i^2 / m^2 folded into the volumes; walls enter the first sum only,
+//             they do not move)
+//   div_i   = sum_j V_j (v_i - v_j) . grad W_ij (walls: v_j = 0) = (D rho_i / Dt) / rho0
+//   a_i(P)  = - sum_j V_j (P_i + P_j) grad W_ij   (fluid and walls)
+// where P = p / rho0 is the pressure per rest density: the symmetric pressure force with
+// rho_i ~ rho_j ~ rho0. Each solver is a Jacobi iteration on P with the velocity
+// v = v_base + dt a(P) recomputed from the accumulated P:
+//   residual r_i: density:    max(rho_i / rho0 + dt div_i(v) - 1, 0)      (only compression)
+//                 divergence: max(div_i(v), 0), 0 with fewer than min_neighbours neighbours
+//                             (SPlisHSPlasH: no divergence solve under particle deficiency)
+//   update     P_i += omega alpha_i r_i / dt^2  (density),  P_i += omega alpha_i r_i / dt  (div.)
+//   error      e_i = r_i (density),  e_i = dt r_i (divergence: the density change over a step)
+// until the average error over all fluid particles is at most the target (density_error,
+// divergence_error) and at least min_iterations, at most max_iterations passes were made.
+//
+// Two readings differ from SPlisHSPlasH, both measured on the 2D tank at rest of
+// tests/physics/test_dfsph.cpp (0.4 m of water, dx = 0.01 m, support 2.6 dx, 0.3 s):
+//   - Walls. SPlisHSPlasH's Akinci boundary adds V_b P_i grad W_ib (P_i alone) to the force.
+//     Next to a wall that continues the fluid's lattice, sum_j V_j grad W_ij ~ 0, so the
+//     particle's own P_i then pushes it towards the wall (2 P_i from the fluid side, P_i from the
+//     wall side): the bottom layer sank to y = 0.003 m (rest 0.005) and needed twice the
+//     hydrostatic pressure, the bottom pressure came out +36 % (+129 % with the warm start).
+//     Here a wall particle carries the pressure extrapolated from the fluid around it (Adami, Hu
+//     & Adams 2012, JCP 231, 7057, as this code's PCISPH does), recomputed after every update:
+//       P_b = max(0, (sum_f P_f W_bf + g . sum_f (x_b - x_f) W_bf) / sum_f W_bf),
+//     g only in the density solver. Walls still enter the density with their mass rho0 Psi_b.
+//   - Relaxation. SPlisHSPlasH takes omega = 1. With it the one-sided residual lets the
+//     iteration overshoot and never take pressure back within a step: the pressure drifted
+//     (bottom pressure +21 % at 0.1 s, -12 % at 0.3 s) and the lattice shook. With omega = 0.5
+//     (the relaxation of IISPH, Ihmsen et al. 2014) it stays at -1.1 % of rho0 g (H - y).
+//
+// Warm start (SPlisHSPlasH's USE_WARMSTART / USE_WARMSTART_V): each solver starts from half of
+// its last step's P, where that particle's residual at the base velocity is positive, else 0;
+// the density solver's P scaled by (dt_last / dt)^2 (P dt^2 is kept, a displacement), the
+// divergence solver's by dt_last / dt (P dt is kept, an impulse). What is kept is the step's
+// total P (SPlisHSPlasH keeps only the sum of its increments, without the warm start itself):
+// the pressure field is then the step's whole pressure, which is what the output shows. The
+// density solver's P lives in the pressure field (p = rho0 P), the divergence solver's in the
+// div_pressure field, so both travel with their particle between ranks.
+//
+// Step 0 and the final evaluation: the divergence solve uses the dt of the step that moved the
+// positions (Algorithm 1 of the paper: it completes that step), at step 0 the first step's dt.
+// In the final evaluation no step follows (ctx.step_follows is false: the stepper writes the
+// output and stops): the density phase keeps the pressure of the last step and leaves the
+// accelerations alone.
+//
+// Determinism: every per-particle sum runs over its neighbour list in list order and writes only
+// into that particle; fresh P and v reach the ghosts through ctx.refresh_ghosts; the global
+// errors are reduced exactly (ExactErrorSum), so every rank count iterates the same number of
+// times and gives bitwise the same result.
+#pragma once
+
+#include "hybridsph/phase.hpp"
+#include "methods/shared/density.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace hybridsph {
+
+struct DfsphSettings {
+  double rho0 = 1000.0;
+  double density_error = 1e-4;     ///< target average (rho* - rho0) / rho0 (SPlisHSPlasH 0.01 %)
+  double divergence_error = 1e-3;  ///< target average dt (D rho / Dt) / rho0 (0.1 %)
+  int min_iterations = 2;          ///< both solvers
+  int max_iterations = 100;
+  /// Particles with fewer neighbours (fluid and walls) get no divergence correction.
+  std::size_t min_neighbours = 0;
+  std::array<double, 3> gravity{0.0, 0.0, 0.0};  ///< body acceleration (wall pressure)
+  double warm_start = 0.5;  ///< fraction of the last step's P each solver starts from
+  double relaxation = 0.5;  ///< Jacobi relaxation omega (IISPH's 0.5; SPlisHSPlasH's DFSPH: 1)
+};
+
+/// A global average and maximum of non-negative per-particle errors that do not depend on the
+/// rank count. MPI_Allreduce(MPI_SUM) on doubles adds the ranks' partial sums in an order that
+/// depends on the number of ranks (and the MPI library), and double addition is not
+/// associative: the average, and with it the solver's iteration count, could then differ in
+/// the last bit between 1, 2 and 3 ranks, and the trajectories with it. So each error is
+/// rounded to a multiple of 2^-32 (capped at 1, i.e. 100 %) and summed as a 64-bit integer,
+/// an exact (associative) sum for up to 2^31 particles; the maximum is reduced by MPI_MAX,
+/// which is exact. A particle at the cap keeps the solver iterating (converged() below), so the
+/// cap never hides an error.
+class ExactErrorSum {
+ public:
+  static constexpr int kBits = 32;
+  static constexpr double kCap = 1.0;
+
+  void add(double e) {
+    const double c = std::min(std::max(e, 0.0), kCap);
+    sum_[0] += static_cast<std::int64_t>(std::llround(std::ldexp(c, kBits)));
+    sum_[1] += 1;
+    max_ = std::max(max_, e);
+  }
+  /// Collective: the sums and the maximum over all ranks.
+  void reduce(MPI_Comm comm) {
+    MPI_Allreduce(MPI_IN_PLACE, sum_, 2, MPI_INT64_T, MPI_SUM, comm);
+    MPI_Allreduce(MPI_IN_PLACE, &max_, 1, MPI_DOUBLE, MPI_MAX, comm);
+  }
+  double average() const {
+    return sum_[1] > 0
+               ? std::ldexp(static_cast<double>(sum_[0]), -kBits) / static_cast<double>(sum_[1])
+               : 0.0;
+  }
+  double max() const { return max_; }
+  bool converged(double target) const { return average() <= target && max_ < kCap; }
+
+ private:
+  std::int64_t sum_[2] = {0, 0};  ///< sum of the rounded errors (units of 2^-32), count
+  double max_ = 0.0;
+};
+
+/// The state both DFSPH phases share within a step (factors, scratch) and between steps (the
+/// last steps' dt for the warm start).
+template <int D>
+class DfsphSolver {
+ public:
+  explicit DfsphSolver(const DfsphSettings& s) : s_(s) {}
+  const DfsphSettings& settings() const { return s_; }
+
+  /// First phase: density and factors at the new positions, then the divergence solve.
+  void divergence_phase(StepContext<D>& ctx) {
+    auto& p = ctx.particles;
+    summation_density(p, ctx.neighbours, ctx.kernel, p.rho);
+    factors(p, ctx.neighbours);
+    ExactErrorSum compression;  // the state's average compression (actual, not predicted)
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (p.kind[i] == Kind::Fluid) compression.add(p.rho[i] / s_.rho0 - 1.0);
+    compression.reduce(ctx.comm);
+
+    // The step that moved the positions (at step 0: the first one).
+    const double dt = last_dt_ > 0 ? last_dt_ : ctx.dt;
+    const double warm = last_divergence_dt_ > 0 ? last_divergence_dt_ / dt : 1.0;
+    const Result r = solve(ctx, /*density=*/false, dt, warm);
+    last_divergence_dt_ = dt;
+    ctx.counters.max["dfsph_divergence_iterations"] = r.iterations;
+    ctx.counters.max["dfsph_divergence_error"] = r.average;
+    ctx.counters.max["dfsph_actual_density_error"] = compression.average();
+  }
+
+  /// Last phase: the constant-density solve on v* = v + dt a_nonp; a from the result.
+  void density_phase(StepContext<D>& ctx) {
+    if (!ctx.step_follows) return;  // the final evaluation: the last step's pressure stays
+    auto& p = ctx.particles;
+    const std::size_t n = p.n_local;
+    const double dt = ctx.dt;
+    v_start_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
+    a_nonp_.assign(p.a.begin(), p.a.begin() + static_cast<std::ptrdiff_t>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.kind[i] == Kind::Fluid) p.v[i] += dt * p.a[i];
+    ctx.refresh_ghosts({Field::Velocity});
+    const double warm = last_dt_ > 0 ? (last_dt_ / dt) * (last_dt_ / dt) : 1.0;
+    const Result r = solve(ctx, /*density=*/true, dt, warm);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.kind[i] != Kind::Fluid) continue;
+      p.a[i] = a_nonp_[i] + a_pressure_[i];
+      p.v[i] = v_start_[i];  // the stepper's v += dt a does the update
+    }
+    // The ghosts keep the predicted velocities: nothing reads them before the next halo build.
+    last_dt_ = dt;
+    ctx.counters.max["dfsph_density_iterations"] = r.iterations;
+    ctx.counters.max["dfsph_density_error"] = r.average;
+    ctx.counters.max["dfsph_density_error_max"] = r.max;
+  }
+
+ private:
+  struct Result {
+    int iterations = 0;
+    double average = 0.0, max = 0.0;
+  };
+
+  /// alpha_i of every local fluid particle (0 for walls and for a particle without neighbours).
+  void factors(const Particles<D>& p, const NeighbourList<D>& nl) {
+    const double inv_rho0 = 1.0 / s_.rho0;
+    alpha_.assign(p.n_local, 0.0);
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      if (p.kind[i] != Kind::Fluid) continue;
+      const double Vi = p.m[i] * inv_rho0;
+      Vec<D> sum = Vec<D>::Zero();
+      double sum_sq = 0.0;
+      nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
+        const Vec<D> g = (p.m[j] * inv_rho0 * nl.g(k)) * Vec<D>(p.x[i] - p.x[j]);  // V_j grad W
+        sum += g;
+        if (p.kind[j] == Kind::Fluid)
+          sum_sq += Vi * p.m[j] * inv_rho0 * (nl.g(k) * nl.g(k)) * (p.x[i] - p.x[j]).squaredNorm();
+      });
+      const double denom = sum.squaredNorm() + sum_sq;
+      alpha_[i] = denom > 0.0 ? 1.0 / denom : 0.0;
+    }
+  }
+
+  /// One solver: Jacobi iterations on P (p.p or p.p_div, in Pa on entry and exit) with the
+  /// velocity recomputed from the base velocity (p.v on entry) and the accumulated P.
+  Result solve(StepContext<D>& ctx, bool density, double dt, double warm_scale) {
+    auto& p = ctx.particles;
+    const std::size_t n = p.n_local;
+    std::vector<double>& P = density ? p.p : p.p_div;
+    const double update = density ? 1.0 / (dt * dt) : 1.0 / dt;
+    const double target = density ? s_.density_error : s_.divergence_error;
+    v_base_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
+
+    // Warm start where the base velocity compresses (SPlisHSPlasH's warmstart*Solve).
+    residuals(ctx, density, dt);
+    const double warm = s_.warm_start * warm_scale / s_.rho0;
+    for (std::size_t i = 0; i < n; ++i)
+      P[i] = p.kind[i] == Kind::Fluid && residual_[i] > 0.0 ? warm * P[i] : 0.0;
+    publish_pressure(ctx, P, density);
+    apply_pressure(ctx, P, dt);
+    ExactErrorSum error = residuals(ctx, density, dt);
+
+    Result r;
+    const double step = s_.relaxation * update;
+    while ((!error.converged(target) || r.iterations < s_.min_iterations) &&
+           r.iterations < s_.max_iterations) {
+      // The walls' P from the P every particle (local or ghost) had after the last pass, then
+      // the fluid's update: one refresh sends both (the walls lag one pass behind the fluid).
+      wall_pressure(ctx, P, density);
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.kind[i] == Kind::Fluid) P[i] += step * alpha_[i] * residual_[i];
+      ctx.refresh_ghosts({density ? Field::Pressure : Field::DivPressure});
+      apply_pressure(ctx, P, dt);
+      error = residuals(ctx, density, dt);
+      ++r.iterations;
+    }
+    for (std::size_t i = 0; i < n; ++i) P[i] *= s_.rho0;  // back to Pa
+    r.average = error.average();
+    r.max = error.max();
+    return r;
+  }
+
+  /// The fluid's P to the ghosts, then the walls' P (Adami et al. 2012) to the ghosts (the
+  /// warm start; the passes fold both into one refresh).
+  void publish_pressure(StepContext<D>& ctx, std::vector<double>& P, bool density) const {
+    const Field field = density ? Field::Pressure : Field::DivPressure;
+    ctx.refresh_ghosts({field});  // fluid P, which the walls extrapolate
+    wall_pressure(ctx, P, density);
+    ctx.refresh_ghosts({field});  // wall P, for the force
+  }
+
+  /// P_b = max(0, (sum_f P_f W_bf + g . sum_f (x_b - x_f) W_bf) / sum_f W_bf) over the fluid
+  /// neighbours f of each local wall particle b (0 without any), the walls at rest; g only in
+  /// the density solver (the divergence solver's P balances no body force).
+  void wall_pressure(StepContext<D>& ctx, std::vector<double>& P, bool density) const {
+    auto& p = ctx.particles;
+    const auto& nl = ctx.neighbours;
+    Vec<D> g;
+    for (int a = 0; a < D; ++a) g[a] = density ? s_.gravity[a] : 0.0;
+    for (std::size_t b = 0; b < p.n_local; ++b) {
+      if (p.kind[b] == Kind::Fluid) continue;
+      double num = 0.0, den = 0.0;
+      nl.for_each(b, [&](std::uint32_t j, std::size_t k) {
+        if (p.kind[j] != Kind::Fluid) return;
+        num += (P[j] + g.dot(p.x[b] - p.x[j])) * nl.w(k);
+        den += nl.w(k);
+      });
+      P[b] = den > 0.0 ? std::max(0.0, num / den) : 0.0;
+    }
+  }
+
+  /// a_pressure_i = a_i(P) and v_i = v_base_i + dt a_pressure_i for the local fluid; the
+  /// ghosts' velocities refreshed.
+  void apply_pressure(StepContext<D>& ctx, const std::vector<double>& P, double dt) {
+    auto& p = ctx.particles;
+    const auto& nl = ctx.neighbours;
+    const double inv_rho0 = 1.0 / s_.rho0;
+    a_pressure_.resize(p.n_local);
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      if (p.kind[i] != Kind::Fluid) continue;
+      Vec<D> acc = Vec<D>::Zero();
+      nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
+        acc -= (p.m[j] * inv_rho0 * (P[i] + P[j]) * nl.g(k)) * Vec<D>(p.x[i] - p.x[j]);
+      });
+      a_pressure_[i] = acc;
+      p.v[i] = v_base_[i] + dt * acc;
+    }
+    ctx.refresh_ghosts({Field::Velocity});
+  }
+
+  /// residual_i of every local fluid particle at the current velocities (see the header), and
+  /// the global error.
+  ExactErrorSum residuals(StepContext<D>& ctx, bool density, double dt) {
+    const auto& p = ctx.particles;
+    const auto& nl = ctx.neighbours;
+    const double inv_rho0 = 1.0 / s_.rho0;
+    residual_.assign(p.n_local, 0.0);
+    ExactErrorSum error;
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      if (p.kind[i] != Kind::Fluid) continue;
+      double div = 0.0;
+      nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
+        const Vec<D> vij = p.kind[j] == Kind::Fluid ? Vec<D>(p.v[i] - p.v[j]) : p.v[i];
+        div += p.m[j] * inv_rho0 * nl.g(k) * vij.dot(p.x[i] - p.x[j]);
+      });
+      double r;
+      if (density) {
+        r = std::max(p.rho[i] * inv_rho0 + dt * div - 1.0, 0.0);
+        error.add(r);
+      } else {
+        r = nl.count(i) >= s_.min_neighbours ? std::max(div, 0.0) : 0.0;
+        error.add(dt * r);
+      }
+      residual_[i] = r;
+    }
+    error.reduce(ctx.comm);
+    return error;
+  }
+
+  DfsphSettings s_;
+  double last_dt_ = 0.0;             ///< the last step taken (0 before the first)
+  double last_divergence_dt_ = 0.0;  ///< the dt of the last divergence solve
+  // Per local particle, valid within a step (particles migrate only between steps).
+  std::vector<double> alpha_, residual_;
+  std::vector<Vec<D>> v_base_, v_start_, a_nonp_, a_pressure_;
+};
+
+/// First phase of a DFSPH step: density, factors, divergence-free solve (corrects v).
+template <int D>
+class DfsphDivergencePhase : public Phase<D> {
+ public:
+  explicit DfsphDivergencePhase(std::shared_ptr<DfsphSolver<D>> solver)
+      : solver_(std::move(solver)) {}
+  std::string name() const override { return "dfsph-divergence"; }
+  /// Positions fresh, before any force: it corrects the velocities the forces then see.
+  Hook hook() const override { return Hook::PreForce; }
+  /// The solves send their own fresh P and v to the ghosts (ctx.refresh_ghosts).
+  FieldSet reads() const override { return {}; }
+  FieldSet fields() const override {
+    return {Field::Density, Field::Pressure, Field::DivPressure, Field::Acceleration};
+  }
+  /// The viscosity after this phase reads the neighbours' density.
+  FieldSet refresh_after() const override { return {Field::Density}; }
+  void run(StepContext<D>& ctx) override { solver_->divergence_phase(ctx); }
+
+ private:
+  std::shared_ptr<DfsphSolver<D>> solver_;
+};
+
+/// Last phase of a DFSPH step: constant-density solve (sets a).
+template <int D>
+class DfsphDensityPhase : public Phase<D> {
+ public:
+  explicit DfsphDensityPhase(std::shared_ptr<DfsphSolver<D>> solver) : solver_(std::move(solver)) {}
+  std::string name() const override { return "dfsph-density"; }
+  /// Every non-pressure force of the step known (v* = v + dt a_nonp).
+  Hook hook() const override { return Hook::PressureSolve; }
+  FieldSet reads() const override { return {}; }
+  FieldSet fields() const override {
+    return {Field::Density, Field::Pressure, Field::Acceleration};
+  }
+  void run(StepContext<D>& ctx) override { solver_->density_phase(ctx); }
+
+ private:
+  std::shared_ptr<DfsphSolver<D>> solver_;
+};
+
+}  // namespace hybridsph
