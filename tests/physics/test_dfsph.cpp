@@ -11,10 +11,10 @@
 //     rho0 g H"; the particles sit dx/2 and 3 dx/2 above the floor, so their hydrostatic pressure
 //     is rho0 g (H - y), not rho0 g H: both are printed);
 //   - no fluid particle ever leaves the tank.
-// At dx = 0.01 m (1,600 particles, 40 layers) the same tank ends at -1.1 %, but the first steps
-// (the column starts without pressure) reach the 100-iteration cap with an average error of
-// 0.017 %: measured, reported in docs/method.md; this test keeps the resolution at which the
-// defaults meet the target on every step.
+// At dx = 0.01 m (1,600 particles, 40 layers) the same tank ends at -1.1 %, but some of the
+// first steps (the column starts without pressure) reach the 100-iteration cap with an average
+// error of 0.017 %: measured, reported in docs/method.md; this test keeps the resolution at which
+// the defaults meet the target on every step.
 //
 // DfsphTest.DamBreakSurgeFront[Full]: the 2D dam break of cases/dam_break_2d.yaml (a column
 // a = 1 m wide, 2 m high) with method dfsph; the surge front Z = x_front / a (the largest x of
@@ -239,7 +239,9 @@ TEST(DfsphTest, DamBreakSurgeFront) {
   expect_surge_front({"resolution.dx=0.04"}, "dfsph_dam_coarse");
 }
 
-TEST(DfsphTest, DamBreakSurgeFrontFull) { expect_surge_front({}, "dfsph_dam"); }
+TEST(DfsphTest, DamBreakSurgeFrontFull) {
+  expect_surge_front({}, "dfsph_dam");
+}
 
 }  // namespace
 }  // namespace hybridsph

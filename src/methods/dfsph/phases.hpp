@@ -32,20 +32,22 @@
 // divergence_error) and at least min_iterations, at most max_iterations passes were made.
 //
 // Two readings differ from SPlisHSPlasH, both measured on the 2D tank at rest of
-// tests/physics/test_dfsph.cpp (0.4 m of water, dx = 0.01 m, support 2.6 dx, 0.3 s):
+// tests/physics/test_dfsph.cpp at dx = 0.01 m (0.4 m of water, support 2.6 dx, 0.3 s):
 //   - Walls. SPlisHSPlasH's Akinci boundary adds V_b P_i grad W_ib (P_i alone) to the force.
 //     Next to a wall that continues the fluid's lattice, sum_j V_j grad W_ij ~ 0, so the
 //     particle's own P_i then pushes it towards the wall (2 P_i from the fluid side, P_i from the
 //     wall side): the bottom layer sank to y = 0.003 m (rest 0.005) and needed twice the
-//     hydrostatic pressure, the bottom pressure came out +36 % (+129 % with the warm start).
+//     hydrostatic pressure, the bottom pressure came out +37 % (+129 % with the warm start).
 //     Here a wall particle carries the pressure extrapolated from the fluid around it (Adami, Hu
-//     & Adams 2012, JCP 231, 7057, as this code's PCISPH does), recomputed after every update:
+//     & Adams 2012, JCP 231, 7057, as this code's PCISPH does), recomputed every pass (one pass
+//     behind the fluid, so that one halo refresh carries both):
 //       P_b = max(0, (sum_f P_f W_bf + g . sum_f (x_b - x_f) W_bf) / sum_f W_bf),
 //     g only in the density solver. Walls still enter the density with their mass rho0 Psi_b.
 //   - Relaxation. SPlisHSPlasH takes omega = 1. With it the one-sided residual lets the
 //     iteration overshoot and never take pressure back within a step: the pressure drifted
-//     (bottom pressure +21 % at 0.1 s, -12 % at 0.3 s) and the lattice shook. With omega = 0.5
-//     (the relaxation of IISPH, Ihmsen et al. 2014) it stays at -1.1 % of rho0 g (H - y).
+//     (bottom pressure +21 % at 0.1 s, -12 % at 0.3 s; largest speed 0.028 m/s). With omega = 0.5
+//     (the relaxation of IISPH, Ihmsen et al. 2014) it stays at -1.1 % of rho0 g (H - y)
+//     (largest speed 0.007 m/s). docs/method.md, "DFSPH", lists the other variants measured.
 //
 // Warm start (SPlisHSPlasH's USE_WARMSTART / USE_WARMSTART_V): each solver starts from half of
 // its last step's P, where that particle's residual at the base velocity is positive, else 0;
