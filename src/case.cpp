@@ -5,6 +5,7 @@
 #include "hybridsph/case.hpp"
 
 #include "config/reader.hpp"
+#include "hybridsph/io/fields.hpp"
 #include "methods/registry.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -28,9 +29,6 @@ using namespace config;
 
 const Names kTopKeys{"name",  "dimension", "domain", "periodic", "resolution", "kernel", "fluid",
                      "walls", "material",  "method", "time",     "output",     "effects"};
-
-const Names kOutputFields{"velocity",     "density",         "pressure", "mass",
-                          "acceleration", "internal_energy", "clamped",  "neighbours"};
 
 // Ranges of the physical inputs: wide enough for any liquid or gas case in SI units, narrow
 // enough that no product the solver forms (rho0 c0^2, m v^2, cells per axis, ...) leaves the
@@ -352,9 +350,10 @@ Case read_case(const YAML::Node& root, Reader& reader) {
     Map om(*o, Names{"interval", "fields"});
     if (auto x = om.get("interval")) c.output.interval = x->number(at_least(0));
     if (auto f = om.get("fields")) {
-      std::string expected = "a list of fields among " + join(kOutputFields);
+      const Names known = output_field_names();  // the snapshot table (io/fields.hpp)
+      std::string expected = "a list of fields among " + join(known);
       std::vector<std::pair<std::string, std::string>> options;
-      for (const auto& name : kOutputFields) options.emplace_back(name, name);
+      for (const auto& name : known) options.emplace_back(name, name);
       c.output.fields.clear();
       for (const Value& field : f->list(expected)) {
         std::string name = field.choice(options);

@@ -30,6 +30,7 @@ enum class Field : unsigned {
   Displacement,  ///< predicted displacement dr of the step (hybrid density)
   Clamped,       ///< number of clamped pairs of the particle this step (hybrid)
   Neighbours,    ///< neighbour count
+  DivPressure,   ///< pressure of DFSPH's divergence-free solver (its warm start)
   Count
 };
 
@@ -77,7 +78,7 @@ class Particles {
   std::vector<Kind> kind;
 
   // Optional fields: empty unless enabled.
-  std::vector<double> rho, p, u, du, clamped, neighbours;
+  std::vector<double> rho, p, u, du, clamped, neighbours, p_div;
   std::vector<Vec<D>> a, a_prev, dr;
 
   std::size_t n_local = 0;  ///< particles [0, n_local) are owned; the rest are ghosts
@@ -136,6 +137,8 @@ class Particles {
         return clamped;
       case Field::Neighbours:
         return neighbours;
+      case Field::DivPressure:
+        return p_div;
       default:
         return m;  // unreachable for scalar fields
     }
