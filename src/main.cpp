@@ -23,6 +23,8 @@ constexpr const char* kUsage =
     "method.type=hybrid\n"
     "  --validate          checks the case and prints what it resolves to, without running\n"
     "  --quiet             no progress lines\n"
+    "  --skin FRACTION     Verlet skin of the neighbour lists, in units of the support radius\n"
+    "                      (default 0.2; 0 rebuilds them every step)\n"
     "  --version           prints the version\n"
     "  --help              prints this text\n"
     "Exit status: 0 success, 1 run-time failure, 2 bad command line or case file.\n";
@@ -30,6 +32,7 @@ constexpr const char* kUsage =
 struct Args {
   std::string case_file, output;
   std::vector<std::string> overrides;
+  double skin = -1.0;  ///< < 0: the default
   bool validate = false, version = false, help = false, quiet = false;
 };
 
@@ -52,6 +55,16 @@ Args parse_args(int argc, char** argv) {
       a.overrides.push_back(arg.substr(6));
     } else if (arg == "--validate") {
       a.validate = true;
+    } else if (arg == "--skin") {
+      const std::string v = value("--skin");
+      std::size_t used = 0;
+      try {
+        a.skin = std::stod(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || !(a.skin >= 0.0 && a.skin <= 1.0))
+        throw std::invalid_argument("--skin needs a number in [0, 1], got '" + v + "'");
     } else if (arg == "--quiet") {
       a.quiet = true;
     } else if (arg == "--version") {
@@ -115,6 +128,7 @@ int main(int argc, char** argv) {
         hybridsph::RunOptions options;
         options.output_dir = args.output.empty() ? "out/" + c.name : args.output;
         options.progress = !args.quiet;
+        if (args.skin >= 0.0) options.skin = args.skin;
         status = hybridsph::run_case(MPI_COMM_WORLD, c, options);
       }
     }

@@ -14,6 +14,10 @@ namespace hybridsph {
 struct RunOptions {
   std::filesystem::path output_dir = "out";
   bool progress = true;  ///< header, progress lines (at most one a second) and summary on rank 0
+  /// Verlet skin of the neighbour lists in units of the support radius: candidates within
+  /// (1 + skin) H are listed and reused until some particle has moved more than skin H / 2
+  /// (0: rebuilt every step). 0.2 measured fastest on the 3D dam break (docs/benchmarks.md).
+  double skin = 0.2;
 };
 
 /// Runs the case on `comm`; returns 0 on success. Throws CaseError for input that only the
