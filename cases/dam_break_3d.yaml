@@ -10,7 +10,7 @@ resolution: {dx: 0.022222222222222223}
 kernel: {type: cubic, support: 2.0}
 fluid:
   - box: {lo: [0.0, 0.0, 0.0], hi: [0.6, 1.2, 0.6]}
-walls: {sides: [x-, x+, y-, z-, z+], layers: 2}
+walls: {sides: [x-, x+, y-, z-, z+]}
 material: {rho0: 1000.0, viscosity: 1.0e-6}
 method: {type: wcsph}
 time: {end: 1.0, cfl: 0.25}
