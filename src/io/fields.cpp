@@ -9,10 +9,4 @@ std::vector<std::string> output_field_names() {
   return names;
 }
 
-const OutputField* find_output_field(std::string_view name) {
-  for (const auto& f : kSnapshotFields)
-    if (f.name == name) return &f;
-  return nullptr;
-}
-
 }  // namespace hybridsph

@@ -54,9 +54,6 @@ static_assert(components_match_storage(), "a vector field must have 3 components
 /// is not among them).
 std::vector<std::string> output_field_names();
 
-/// The table entry named `name`, or nullptr.
-const OutputField* find_output_field(std::string_view name);
-
 /// The snapshot groups of this rank's local particles: "fluid" (`n_fluid` particles over all
 /// ranks) and, when `n_wall` is set, "wall"; each with the table's columns that `wanted`
 /// lists (or that are always written) and that `p` holds.
