@@ -47,11 +47,16 @@ struct Args {
 // plain words it does not interpret, and are unmarked afterwards.
 constexpr char kMark = '\x1f';
 
+/// The options that take a value.
+const std::vector<std::string> kValueOptions{"--output", "--set", "--max-memory"};
+
 std::vector<std::string> marked_words(int argc, char** argv) {
   std::vector<std::string> words;
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
-    if (arg == "--set=" || arg == "--output=") {
+    if (!arg.empty() && arg.back() == '=' &&
+        std::find(kValueOptions.begin(), kValueOptions.end(), arg.substr(0, arg.size() - 1)) !=
+            kValueOptions.end()) {
       words.push_back(arg.substr(0, arg.size() - 1));
       words.push_back(std::string(1, kMark));
     } else if (arg.size() > 2 && arg[0] == '-' && arg[1] != '-') {
@@ -84,8 +89,8 @@ std::string sort_extras(const std::vector<std::string>& extras, Args& a) {
 /// What a CLI11 parse error means in this program's words.
 std::string explain(const CLI::ParseError& e, int argc, char** argv) {
   const std::string what = e.what();
-  for (const char* flag : {"--output", "--set"})
-    if (what.rfind(std::string(flag) + ":", 0) == 0) return fmt::format("{} needs a value", flag);
+  for (const auto& option : kValueOptions)
+    if (what.rfind(option + ":", 0) == 0) return fmt::format("{} needs a value", option);
   // "NAME was given a disallowed flag override": --NAME=VALUE for a flag that takes none.
   const std::string name = what.substr(0, what.find(' '));
   for (int k = 1; k < argc; ++k)
@@ -121,7 +126,8 @@ Args parse_args(int argc, char** argv) {
   }
   if (const std::string error = sort_extras(app.remaining(), a); !error.empty())
     throw std::invalid_argument(error);
-  if (!max_memory.empty()) {
+  max_memory = unmarked(max_memory);
+  if (app.count("--max-memory") > 0) {
     char* end = nullptr;
     a.max_memory_gb = std::strtod(max_memory.c_str(), &end);
     if (end == max_memory.c_str() || *end != 0 || !(a.max_memory_gb > 0) || a.max_memory_gb > 1e9)

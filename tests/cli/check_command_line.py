@@ -59,6 +59,10 @@ def main():
         ([good, "-ofoo"], "unknown option '-ofoo'"),  # no glued short options
         ([good, "-hq"], "unknown option '-hq'"),
         ([good, "--set="], "--set '': expected key.path=value"),
+        ([good, "--max-memory"], "--max-memory needs a value"),
+        ([good, "--max-memory="], "--max-memory '': expected a number of GB > 0"),
+        ([good, "--max-memory", "-0.5"], "--max-memory '-0.5': expected a number of GB > 0"),
+        ([good, "--max-memory=abc"], "--max-memory 'abc': expected a number of GB > 0"),
         ([good, "--output"], "--output needs a value"),
         ([good, "--set"], "--set needs a value"),
         ([good, "--set", "time.end"], "--set 'time.end': expected key.path=value"),
