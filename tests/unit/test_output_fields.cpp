@@ -8,6 +8,7 @@
 
 #include "hybridsph/case.hpp"
 #include "hybridsph/io/fields.hpp"
+#include "methods/registry.hpp"
 
 namespace hybridsph {
 namespace {
@@ -84,6 +85,24 @@ TEST(OutputFields, GroupsHoldTheListedColumnsTheParticlesHave) {
   EXPECT_EQ(wall.fields[1].data, (std::vector<double>{0.25}));
 
   EXPECT_EQ(snapshot_groups(p, {}, 2, std::nullopt).size(), 1u) << "no walls: no wall group";
+}
+
+// Snapshots record a method's parameters from MethodParams::entries() (io/run_attributes.hpp):
+// every registered method must list each key it reads, and nothing else.
+TEST(OutputFields, EveryMethodRecordsEachOfItsParameters) {
+  for (const auto* room : methods()) {
+    SCOPED_TRACE(room->name());
+    const Case c = parse_case_text(
+        kCase, "fields.yaml",
+        {std::string("method={type: ") + room->name() + "}", "fluid[0].pressure=1"});
+    ASSERT_TRUE(c.method.params);
+    std::vector<std::string> listed;
+    for (const auto& [key, value] : c.method.params->entries()) listed.push_back(key);
+    auto keys = room->keys();
+    std::sort(keys.begin(), keys.end());
+    std::sort(listed.begin(), listed.end());
+    EXPECT_EQ(listed, keys);
+  }
 }
 
 }  // namespace
