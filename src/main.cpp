@@ -51,7 +51,7 @@ struct Args {
 constexpr char kMark = '\x1f';
 
 /// The options that take a value.
-const std::vector<std::string> kValueOptions{"--output", "--set", "--max-memory"};
+const std::vector<std::string> kValueOptions{"--output", "--set", "--max-memory", "--skin"};
 
 std::vector<std::string> marked_words(int argc, char** argv) {
   std::vector<std::string> words;
@@ -131,6 +131,7 @@ Args parse_args(int argc, char** argv) {
   if (const std::string error = sort_extras(app.remaining(), a); !error.empty())
     throw std::invalid_argument(error);
   max_memory = unmarked(max_memory);
+  skin = unmarked(skin);
   if (app.count("--max-memory") > 0) {
     char* end = nullptr;
     a.max_memory_gb = std::strtod(max_memory.c_str(), &end);
@@ -138,7 +139,7 @@ Args parse_args(int argc, char** argv) {
       throw std::invalid_argument(
           fmt::format("--max-memory '{}': expected a number of GB > 0", max_memory));
   }
-  if (!skin.empty()) {
+  if (app.count("--skin") > 0) {
     char* end = nullptr;
     a.skin = std::strtod(skin.c_str(), &end);
     if (end == skin.c_str() || *end != 0 || !(a.skin >= 0.0 && a.skin <= 1.0))
