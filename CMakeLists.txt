@@ -41,6 +41,10 @@ endif()
 file(GLOB_RECURSE HYBRIDSPH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM HYBRIDSPH_SOURCES ${PROJECT_SOURCE_DIR}/src/main.cpp)
 add_library(hybridsph_core STATIC ${HYBRIDSPH_SOURCES})
+# The neighbour list's per-pair kernel loop vectorises only if sqrt need not set errno and
+# floating-point traps need not be preserved (neither changes a value; nothing reads errno).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/neighbours.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(hybridsph_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(hybridsph_core PUBLIC HYBRIDSPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hybridsph_core

@@ -1,6 +1,7 @@
 #include "hybridsph/halo.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace hybridsph {
 
@@ -70,8 +71,57 @@ void Halo<D>::compute_cell_targets() {
       if (std::none_of(out.begin(), out.end(),
                        [&](const Target& u) { return u.rank == t.rank && u.shift == t.shift; }))
         out.push_back(t);
+      if (owner != rank_) neighbour_ranks_.push_back(owner);
     }
   }
+  std::sort(neighbour_ranks_.begin(), neighbour_ranks_.end());
+  neighbour_ranks_.erase(std::unique(neighbour_ranks_.begin(), neighbour_ranks_.end()),
+                         neighbour_ranks_.end());
+}
+
+template <int D>
+std::vector<double> Halo<D>::exchange_neighbours(const std::vector<std::vector<double>>& send,
+                                                 std::vector<int>& counts, bool counts_known) {
+  constexpr int kCountTag = 7001, kDataTag = 7002;
+  const std::size_t nn = neighbour_ranks_.size();
+  std::vector<MPI_Request> requests;
+  requests.reserve(2 * nn);
+  if (!counts_known) counts.assign(static_cast<std::size_t>(nranks_), 0);
+  counts[rank_] = static_cast<int>(send[rank_].size());
+  if (!counts_known) {
+    std::vector<int> send_counts(nn);
+    for (std::size_t k = 0; k < nn; ++k) {
+      const int r = neighbour_ranks_[k];
+      send_counts[k] = static_cast<int>(send[r].size());
+      requests.emplace_back();
+      MPI_Irecv(&counts[r], 1, MPI_INT, r, kCountTag, comm_, &requests.back());
+      requests.emplace_back();
+      MPI_Isend(&send_counts[k], 1, MPI_INT, r, kCountTag, comm_, &requests.back());
+    }
+    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+    requests.clear();
+  }
+  std::vector<std::size_t> displ(static_cast<std::size_t>(nranks_) + 1, 0);
+  for (int r = 0; r < nranks_; ++r) displ[r + 1] = displ[r] + static_cast<std::size_t>(counts[r]);
+  std::vector<double> recv(displ.back());
+  std::copy(send[rank_].begin(), send[rank_].end(),
+            recv.begin() + static_cast<std::ptrdiff_t>(displ[rank_]));
+  for (const int r : neighbour_ranks_) {
+    if (counts[r] > 0) {
+      requests.emplace_back();
+      MPI_Irecv(recv.data() + displ[r], counts[r], MPI_DOUBLE, r, kDataTag, comm_,
+                &requests.back());
+    }
+    if (!send[r].empty()) {
+      requests.emplace_back();
+      MPI_Isend(send[r].data(), static_cast<int>(send[r].size()), MPI_DOUBLE, r, kDataTag, comm_,
+                &requests.back());
+      stats_.bytes_sent += static_cast<std::int64_t>(send[r].size() * sizeof(double));
+      ++stats_.messages;
+    }
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  return recv;
 }
 
 template <int D>
@@ -154,9 +204,15 @@ void Halo<D>::build(Particles<D>& particles, FieldSet fields) {
       send_rank_.push_back(r);
     }
   }
+  for (int r = 0; r < nranks_; ++r)
+    if (r != rank_ && !send[r].empty() &&
+        !std::binary_search(neighbour_ranks_.begin(), neighbour_ranks_.end(), r))
+      throw std::logic_error("halo: a ghost for a rank that shares no cell");
   std::vector<int> counts;
-  const std::vector<double> recv = exchange(send, counts);
+  const std::vector<double> recv = exchange_neighbours(send, counts, false);
   const std::size_t record = Particles<D>::record_size(fields);
+  recv_records_.assign(static_cast<std::size_t>(nranks_), 0);  // for refresh()
+  for (int r = 0; r < nranks_; ++r) recv_records_[r] = counts[r] / static_cast<int>(record);
   std::size_t i = particles.n_local;
   particles.resize(particles.n_local + recv.size() / record);
   for (const double* in = recv.data(); in < recv.data() + recv.size(); ++i)
@@ -171,8 +227,10 @@ void Halo<D>::refresh(Particles<D>& particles, FieldSet fields) {
   std::vector<std::vector<double>> send(static_cast<std::size_t>(nranks_));
   for (std::size_t k = 0; k < send_index_.size(); ++k)
     particles.pack(send_index_[k], fields, shifts_[send_shift_[k]], send[send_rank_[k]]);
-  std::vector<int> counts;
-  const std::vector<double> recv = exchange(send, counts);
+  const int record = static_cast<int>(Particles<D>::record_size(fields));
+  std::vector<int> counts(static_cast<std::size_t>(nranks_), 0);
+  for (int r = 0; r < nranks_; ++r) counts[r] = recv_records_[r] * record;
+  const std::vector<double> recv = exchange_neighbours(send, counts, true);
   std::size_t i = particles.n_local;
   for (const double* in = recv.data(); in < recv.data() + recv.size(); ++i)
     in = particles.unpack(i, fields, in);

@@ -30,6 +30,8 @@ constexpr const char* kUsage =
     "  --max-memory GB     refuses a scene estimated above GB per rank (default: the node's\n"
     "                      memory shared by its ranks)\n"
     "  --quiet             no progress lines\n"
+    "  --skin FRACTION     Verlet skin of the neighbour lists, in units of the support radius\n"
+    "                      (default 0.2; 0 rebuilds them every step)\n"
     "  --version           prints the version\n"
     "  --help              prints this text\n"
     "Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
@@ -40,6 +42,7 @@ struct Args {
   std::vector<std::string> overrides;
   bool validate = false, version = false, help = false, quiet = false, overwrite = false;
   double max_memory_gb = 0.0;  ///< 0: the default bound
+  double skin = -1.0;          ///< < 0: the default Verlet skin
 };
 
 // CLI11 reads "-ofoo" as "-o foo" and "--set=" as a --set without its value, where this
@@ -107,6 +110,8 @@ Args parse_args(int argc, char** argv) {
   app.add_flag("--overwrite", a.overwrite)->disable_flag_override();
   std::string max_memory;
   app.add_option("--max-memory", max_memory)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::string skin;
+  app.add_option("--skin", skin)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_flag("--quiet", a.quiet)->disable_flag_override();
   app.add_flag("--version", a.version)->disable_flag_override();
   app.add_flag("-h,--help", a.help)->disable_flag_override();
@@ -127,6 +132,13 @@ Args parse_args(int argc, char** argv) {
     if (end == max_memory.c_str() || *end != 0 || !(a.max_memory_gb > 0) || a.max_memory_gb > 1e9)
       throw std::invalid_argument(
           fmt::format("--max-memory '{}': expected a number of GB > 0", max_memory));
+  }
+  if (!skin.empty()) {
+    char* end = nullptr;
+    a.skin = std::strtod(skin.c_str(), &end);
+    if (end == skin.c_str() || *end != 0 || !(a.skin >= 0.0 && a.skin <= 1.0))
+      throw std::invalid_argument(
+          fmt::format("--skin '{}': expected a number in [0, 1] (units of the support)", skin));
   }
   a.output = unmarked(a.output);
   for (auto& o : a.overrides) o = unmarked(o);
@@ -191,6 +203,7 @@ int main(int argc, char** argv) {
         options.progress = !args.quiet;
         options.overwrite = args.overwrite;
         options.max_memory_per_rank = args.max_memory_gb * 1e9;
+        if (args.skin >= 0.0) options.skin = args.skin;
         status = hybridsph::run_case(MPI_COMM_WORLD, c, options);
       }
     }

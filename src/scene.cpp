@@ -178,7 +178,7 @@ void generate_scene(const Case& c, const std::function<void(const SeedParticle&)
   const LatticeCell cell = lattice_cell(dim, lattice, c.dx);
   Real3 lo = c.domain.lo, hi = c.domain.hi;
   for (int k = 0; k < dim; ++k) {
-    const double thick = std::ceil(c.walls.layers * c.dx / cell.cell[k] - 1e-9) * cell.cell[k];
+    const double thick = std::ceil(wall_layers(c) * c.dx / cell.cell[k] - 1e-9) * cell.cell[k];
     if (c.walls.sides[2 * k]) lo[k] -= thick;
     if (c.walls.sides[2 * k + 1]) hi[k] += thick;
   }
@@ -190,6 +190,20 @@ void generate_scene(const Case& c, const std::function<void(const SeedParticle&)
     if (inside) return;
     emit(SeedParticle{x, {0, 0, 0}, wall_mass, c.material.rho0, 0.0, wid++, Kind::Wall});
   });
+}
+
+namespace {
+int full_support_layers(const Case& c) {
+  return std::max(1, static_cast<int>(std::ceil(c.kernel.support - 0.5 - 1e-9)));
+}
+}  // namespace
+
+int wall_layers(const Case& c) {
+  return c.walls.layers > 0 ? c.walls.layers : full_support_layers(c);
+}
+
+bool walls_cover_support(const Case& c) {
+  return wall_layers(c) >= full_support_layers(c);
 }
 
 Resolved resolve(const Case& c) {

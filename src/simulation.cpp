@@ -120,6 +120,7 @@ class Simulation {
     const std::size_t t_migrate = timers_.section("migrate");
     const std::size_t t_halo = timers_.section("halo");
     const std::size_t t_neigh = timers_.section("neighbours");
+    const std::size_t t_select = timers_.section("neighbour-select");
     std::vector<std::size_t> t_phase;
     for (const auto& phase : phases_) t_phase.push_back(timers_.section(phase->name()));
     const std::size_t t_refresh = timers_.section("halo-refresh");
@@ -146,14 +147,7 @@ class Simulation {
     });
 
     for (;;) {
-      timers_.time(t_migrate, [&] {
-        if (st.step > 0 && st.step % kBalanceInterval == 0) rebalance();
-        halo_->migrate(particles_);
-        if (st.step % kSortInterval == 0) sort_by_cell();
-      });
-      timers_.time(t_halo, [&] { halo_->build(particles_, ghost_fields_); });
-      timers_.time(t_neigh, [&] { neighbours_.build(particles_, grid_, kernel_); });
-      pairs_ += static_cast<double>(neighbours_.total_pairs());
+      prepare_neighbours(st.step, {t_migrate, t_halo, t_neigh, t_select});
 
       // The step about to be taken, from the velocities and the accelerations of the last
       // step (known before the phases run: PCISPH and the hybrid's Newmark step need it).
@@ -183,6 +177,7 @@ class Simulation {
           st.step,
           !last,
           {}};
+      ctx.counters.max["neighbour_rebuild"] = rebuilt_ ? 1.0 : 0.0;  // total: rebuilds
       // gas: Phase::prepare once, on the first step's halo and neighbours (initial u).
       if (st.step == 0)
         for (std::size_t k = 0; k < phases_.size(); ++k)
@@ -387,9 +382,61 @@ class Simulation {
     return "";
   }
 
+  // --- Neighbour search with Verlet lists (issue 8) ----------------------------------------
+  // Ghosts, candidate lists and the particles' storage order stay fixed between rebuilds; a
+  // rebuild (migration, balance, sort, halo build, candidate search) happens on the step where
+  // some particle on some rank has moved more than half the skin since the last one: the same
+  // step on every rank (a MAX reduction), as bitwise rank independence needs. In between,
+  // only the ghosts' fields are refreshed. Every step selects the pairs inside the support.
+
+  /// Whether the lists built at the last rebuild still hold every pair within the support.
+  bool lists_valid(std::int64_t step) const {
+    if (step == 0 || skin_ <= 0.0) return false;
+    double moved = neighbours_.displacement(particles_);
+    MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    return 2.0 * moved <= skin_;
+  }
+
+  /// Timer sections: migrate, halo, neighbours (candidate search), neighbour-select.
+  void prepare_neighbours(std::int64_t step, std::array<std::size_t, 4> timer) {
+    const auto [t_migrate, t_halo, t_neigh, t_select] = timer;
+    rebuilt_ = !lists_valid(step);
+    if (rebuilt_) {
+      timers_.time(t_migrate, [&] {
+        if (step >= next_balance_) {
+          rebalance();
+          next_balance_ = step + kBalanceInterval;
+        }
+        halo_->migrate(particles_);
+        if (step >= next_sort_) {
+          sort_by_cell();
+          next_sort_ = step + kSortInterval;
+        }
+      });
+      timers_.time(t_halo, [&] { halo_->build(particles_, ghost_fields_); });
+      timers_.time(t_neigh, [&] {
+        neighbours_.build(particles_, grid_, resolved_.support + skin_, wall_lists_);
+      });
+    } else {
+      timers_.time(t_halo, [&] {
+        halo_->refresh(particles_, ghost_fields_ | FieldSet{Field::Position, Field::Velocity});
+      });
+    }
+    timers_.time(t_select, [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
+    pairs_ += static_cast<double>(neighbours_.total_pairs());
+  }
+  // --- end of the neighbour search -----------------------------------------------------------
+
   void set_up_domain() {
-    grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi), resolved_.support,
-                        case_.periodic);
+    skin_ = options_.skin * resolved_.support;
+    for (const auto& phase : phases_) {
+      wall_lists_ = wall_lists_ || phase->wall_neighbours();
+      cache_w_ = cache_w_ || phase->cached_w();
+      cache_g_ = cache_g_ || phase->cached_g();
+    }
+    // Cells as wide as the candidate radius: all candidates lie in the 3^D stencil.
+    grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
+                        resolved_.support + skin_, case_.periodic);
     // First pass: a round-robin share of the seeds gives the decomposition its work counts.
     std::vector<Vec<D>> share;
     std::int64_t k = 0;
@@ -410,7 +457,7 @@ class Simulation {
     });
     particles_.n_local = particles_.size();
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
-    if (case_.walls.any() && case_.walls.layers < case_.kernel.support) set_wall_masses();
+    if (case_.walls.any() && !walls_cover_support(case_)) set_wall_masses();
   }
 
   /// Re-cuts the slabs at the current particle-count quantiles when the most loaded rank holds
@@ -590,6 +637,11 @@ class Simulation {
                                ///< "diverged": the watchdog stopped it
   StepCounters counters_;
   double pairs_ = 0.0;
+  // Neighbour search (issue 8).
+  double skin_ = 0.0;  ///< Verlet skin [m]
+  bool wall_lists_ = false, cache_w_ = false, cache_g_ = false;
+  bool rebuilt_ = false;
+  std::int64_t next_balance_ = kBalanceInterval, next_sort_ = 0;
 };
 
 }  // namespace

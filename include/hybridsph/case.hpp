@@ -58,7 +58,9 @@ struct FluidBlock {
 struct Walls {
   /// sides[2*axis + 0] is the low side of that axis, sides[2*axis + 1] the high side.
   std::array<bool, 6> sides{false, false, false, false, false, false};
-  int layers = 3;
+  /// Lattice layers; 0 (the default): as few as give a particle at the wall a full support,
+  /// see wall_layers() in scene.hpp.
+  int layers = 0;
   bool any() const {
     for (bool s : sides)
       if (s) return true;

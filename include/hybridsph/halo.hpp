@@ -42,6 +42,8 @@ class Halo {
 
   const CommStats& stats() const { return stats_; }
   std::size_t ghosts_sent() const { return send_index_.size(); }
+  /// The ranks this one exchanges ghosts with (not itself).
+  const std::vector<int>& neighbour_ranks() const { return neighbour_ranks_; }
 
  private:
   struct Target {
@@ -49,9 +51,16 @@ class Halo {
     int shift;  ///< index into shifts_ (the periodic image offset)
   };
   void compute_cell_targets();
-  /// Alltoallv of packed doubles; `send` is grouped by destination rank.
+  /// Alltoallv of packed doubles; `send` is grouped by destination rank. Migration only: after
+  /// a re-cut of the decomposition a particle may move to any rank.
   std::vector<double> exchange(const std::vector<std::vector<double>>& send,
                                std::vector<int>& recv_counts);
+  /// Point-to-point exchange with the neighbour ranks only (MPI_Isend / MPI_Irecv), the
+  /// rank's own images copied locally; the result is ordered by source rank like exchange().
+  /// `counts` returns the doubles received per source rank; with `counts_known` it holds them
+  /// already (refresh: sizes follow from the build) and no counts are exchanged.
+  std::vector<double> exchange_neighbours(const std::vector<std::vector<double>>& send,
+                                          std::vector<int>& counts, bool counts_known);
 
   MPI_Comm comm_;
   int rank_ = 0, nranks_ = 1;
@@ -61,6 +70,10 @@ class Halo {
   std::vector<std::vector<Target>> targets_;  ///< per cell: where its particles go as ghosts
   std::vector<std::size_t> send_index_;       ///< local particle of each ghost record sent,
   std::vector<int> send_shift_, send_rank_;   ///< ... with its image offset and destination
+  /// Ranks that own a cell next to one of this rank's cells (the halo relation is symmetric:
+  /// the ranks this one sends ghosts to are those it receives ghosts from), ascending.
+  std::vector<int> neighbour_ranks_;
+  std::vector<int> recv_records_;  ///< ghost records received from each rank at the last build
   CommStats stats_;
 };
 

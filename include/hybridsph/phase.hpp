@@ -81,6 +81,15 @@ class Phase {
   virtual FieldSet fields() const { return {}; }
   /// Fields written by this phase that a later phase reads on ghosts: refreshed right after.
   virtual FieldSet refresh_after() const { return {}; }
+  /// Whether the phase reads the neighbour lists of wall particles (a sum over a wall's own
+  /// neighbours, e.g. PCISPH's extrapolated wall pressure). Walls get lists only if some phase
+  /// says so; as neighbours of fluid particles they are always listed. The safe default is yes.
+  virtual bool wall_neighbours() const { return true; }
+  /// Whether the phase reads the kernel values cached per pair: W (NeighbourList::w) and
+  /// dW/dr / r (NeighbourList::g). Each is cached only if some phase says so; a value only one
+  /// phase needs is better computed there. The safe default is yes.
+  virtual bool cached_w() const { return true; }
+  virtual bool cached_g() const { return true; }
   /// Called once after the scene is set up and before the first step (e.g. calibration).
   virtual void prepare(StepContext<D>&) {}
   virtual void run(StepContext<D>& ctx) = 0;

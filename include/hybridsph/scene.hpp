@@ -63,6 +63,17 @@ struct SeedParticle {
 /// Calls `emit` for every particle of the scene, fluid first, in a fixed order.
 void generate_scene(const Case& c, const std::function<void(const SeedParticle&)>& emit);
 
+/// Wall thickness in lattice layers: the case's `walls.layers`, or else the fewest that give a
+/// particle at the wall face a full support. The layers' sites lie at (l - 1/2) dx behind the
+/// face, so a particle on the face sees layer l if (l - 1/2) dx < H: ceil(H/dx - 1/2) layers
+/// (2 for the cubic kernel's H = 2 dx, 3 for H = 2.6 dx).
+int wall_layers(const Case& c);
+
+/// Whether the walls are at least wall_layers()'s default thick: a piece of rest lattice to every
+/// fluid particle, so the lattice mass is right; thinner walls get Akinci et al. (2012)'s
+/// volume-weighted mass at start-up.
+bool walls_cover_support(const Case& c);
+
 /// The lattice fluid blocks are filled on (the case's, or the method's default).
 LatticeKind fluid_lattice(const Case& c);
 

@@ -20,6 +20,10 @@ struct RunOptions {
   /// Use an output folder that holds an earlier run, removing that run's files first. Without
   /// it such a folder is refused; a folder with other files is refused either way.
   bool overwrite = false;
+  /// Verlet skin of the neighbour lists in units of the support radius: candidates within
+  /// (1 + skin) H are listed and reused until some particle has moved more than skin H / 2
+  /// (0: rebuilt every step). 0.2 measured fastest on the 3D dam break (docs/benchmarks.md).
+  double skin = 0.2;
 };
 
 /// The file that marks a folder as a hybridsph run's output (what --overwrite may clear).

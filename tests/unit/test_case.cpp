@@ -182,7 +182,7 @@ TEST(CaseParse, MinimalCaseGetsDefaults) {
   EXPECT_EQ(c.kernel.kind, KernelKind::Cubic);
   EXPECT_DOUBLE_EQ(c.kernel.support, 2.0);
   EXPECT_FALSE(c.walls.any());
-  EXPECT_EQ(c.walls.layers, 3);
+  EXPECT_EQ(c.walls.layers, 0);  // as thick as the support needs (wall_layers)
   EXPECT_DOUBLE_EQ(c.material.rho0, 1000);
   EXPECT_EQ(c.method.type, "wcsph");
   EXPECT_DOUBLE_EQ(c.method.get<WcsphParams>().gamma, 7.0);

@@ -109,5 +109,45 @@ TEST(NeighbourTest, OrderIndependentOfStorage) {
   }
 }
 
+// Verlet lists: candidates within H + skin built once, particles then moved by up to half the
+// skin each; the pairs selected at the new positions are exactly those within H (brute force),
+// with W and dW/dr / r of the kernel at the new distances, and walls get lists only on request.
+TEST(NeighbourTest, VerletPairsMatchAFreshSearchAfterMotion) {
+  const double L = 1.0, H = 0.1, skin = 0.03;
+  const int n = 1500;
+  Particles<3> p = random_particles<3>(n, L, 11u);
+  for (int i = 0; i < n; i += 5) p.kind[i] = Kind::Wall;
+  const CellGrid<3> grid(Vec<3>::Zero(), Vec<3>::Constant(L), H + skin, {false, false, false});
+  const SmoothingKernel<3> W(KernelKind::Cubic, H);
+  NeighbourList<3> nl;
+  nl.build(p, grid, H + skin, /*wall_lists=*/false);
+  std::mt19937 gen(5u);
+  std::normal_distribution<double> dir(0.0, 1.0);
+  std::uniform_real_distribution<double> len(0.0, 0.5 * skin * (1 - 1e-9));
+  for (int i = 0; i < n; ++i) {
+    if (p.kind[i] == Kind::Wall) continue;
+    Vec<3> d(dir(gen), dir(gen), dir(gen));
+    p.x[i] += len(gen) * d.normalized();
+  }
+  EXPECT_LE(nl.displacement(p), 0.5 * skin);
+  nl.select(p, W, /*cache_w=*/true, /*cache_g=*/true);
+  std::size_t total = 0;
+  for (int i = 0; i < n; ++i) {
+    std::set<std::int64_t> found, expected;
+    nl.for_each(static_cast<std::size_t>(i), [&](std::uint32_t j, std::size_t k) {
+      found.insert(p.id[j]);
+      const double r = (p.x[static_cast<std::size_t>(i)] - p.x[j]).norm();
+      EXPECT_NEAR(nl.w(k), W.W(r), 1e-12 * W.W(0.0));
+      EXPECT_NEAR(nl.g(k), W.dWdr(r) / r, 1e-9 * std::abs(W.dWdr(0.5 * H) / (0.5 * H)));
+    });
+    if (p.kind[i] == Kind::Fluid)
+      for (int j = 0; j < n; ++j)
+        if (j != i && (p.x[i] - p.x[j]).norm() < H) expected.insert(j);
+    EXPECT_EQ(found, expected) << "particle " << i;
+    total += expected.size();
+  }
+  EXPECT_GT(total, static_cast<std::size_t>(n));
+}
+
 }  // namespace
 }  // namespace hybridsph

@@ -85,5 +85,54 @@ TEST(SceneTest, ResolvedNumbers) {
   EXPECT_GT(r.dt, 0.0);
 }
 
+// Walls as thin as the kernel allows (issue 8): without `layers`, a wall holds ceil(H/dx - 1/2)
+// lattice layers, the fewest for which a particle on the wall face x = 0 finds every lattice
+// site within its support H behind the face (the sites lie at x = -(l - 1/2) dx).
+std::size_t walls_seen_from_face(double support, int layers, std::size_t* missing) {
+  std::string walls = layers > 0 ? ", layers: " + std::to_string(layers) : "";
+  const Case c = parse_case_text(
+      "dimension: 2\ndomain: {lo: [0, 0], hi: [1, 1]}\nresolution: {dx: 0.05}\n"
+      "kernel: {type: cubic, support: " +
+          std::to_string(support) +
+          "}\nfluid: [{box: {lo: [0, 0], hi: [1, 1]}}]\nwalls: {sides: [x-]" + walls +
+          "}\nmethod: {type: wcsph, c0: 10}\ntime: {end: 1}\n",
+      "walls.yaml");
+  const double dx = 0.05, H = support * dx;
+  std::vector<std::array<double, 3>> wall;
+  generate_scene(c, [&](const SeedParticle& s) {
+    if (s.kind == Kind::Wall) wall.push_back(s.x);
+  });
+  // The rest lattice continued behind the face, seen from (0, 0.5): sites (-(l - 1/2) dx,
+  // (m + 1/2) dx) within H.
+  std::size_t seen = 0;
+  *missing = 0;
+  for (int l = 1; l < 10; ++l)
+    for (int m = 0; m < 20; ++m) {
+      const double x = -(l - 0.5) * dx, y = (m + 0.5) * dx;
+      if (std::hypot(x, y - 0.5) >= H) continue;
+      bool found = false;
+      for (const auto& w : wall)
+        found = found || (std::abs(w[0] - x) < 1e-9 && std::abs(w[1] - y) < 1e-9);
+      if (found)
+        ++seen;
+      else
+        ++*missing;
+    }
+  EXPECT_EQ(wall_layers(c),
+            layers > 0 ? layers : static_cast<int>(std::ceil(support - 0.5 - 1e-9)));
+  return seen;
+}
+
+TEST(SceneTest, DefaultWallsCoverTheSupportAndNoMore) {
+  for (const double support : {2.0, 2.6, 3.0}) {
+    std::size_t missing = 0;
+    walls_seen_from_face(support, 0, &missing);
+    EXPECT_EQ(missing, 0u) << "support " << support;
+    const int layers = static_cast<int>(std::ceil(support - 0.5 - 1e-9));
+    walls_seen_from_face(support, layers - 1, &missing);  // one layer fewer: a site is missing
+    EXPECT_GT(missing, 0u) << "support " << support;
+  }
+}
+
 }  // namespace
 }  // namespace hybridsph

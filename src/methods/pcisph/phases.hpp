@@ -68,6 +68,11 @@ class PcisphPressure : public Phase<D> {
   std::string name() const override { return "pcisph"; }
   /// The predictor needs every non-pressure force of the step (the paper's Algorithm 1).
   Hook hook() const override { return Hook::PressureSolve; }
+  /// wall_pressure() sums over each wall particle's fluid neighbours; the kernel is evaluated
+  /// at the predicted positions, never read from the cache.
+  bool wall_neighbours() const override { return true; }
+  bool cached_w() const override { return false; }
+  bool cached_g() const override { return false; }
   /// The loop sends its own fresh p and x* - x to the ghosts (ctx.refresh_ghosts); the values
   /// a halo build would carry are stale, so none are declared here.
   FieldSet reads() const override { return {}; }

@@ -11,6 +11,9 @@ class Gravity : public Phase<D> {
  public:
   explicit Gravity(const Vec<D>& g) : g_(g) {}
   std::string name() const override { return "gravity"; }
+  bool wall_neighbours() const override { return false; }
+  bool cached_w() const override { return false; }
+  bool cached_g() const override { return false; }
   FieldSet fields() const override { return {Field::Acceleration}; }
   void run(StepContext<D>& ctx) override {
     auto& p = ctx.particles;

@@ -53,6 +53,8 @@ class ArtificialViscosity : public Phase<D> {
  public:
   ArtificialViscosity(double alpha, double h, double c0) : alpha_(alpha), h_(h), c0_(c0) {}
   std::string name() const override { return "viscosity(artificial)"; }
+  bool wall_neighbours() const override { return false; }
+  bool cached_w() const override { return false; }
   FieldSet reads() const override { return {Field::Density}; }
   FieldSet fields() const override { return {Field::Density, Field::Acceleration}; }
   void run(StepContext<D>& ctx) override {
@@ -79,6 +81,8 @@ class LaminarViscosity : public Phase<D> {
  public:
   LaminarViscosity(double nu, double h) : nu_(nu), h_(h) {}
   std::string name() const override { return "viscosity(laminar)"; }
+  bool wall_neighbours() const override { return false; }
+  bool cached_w() const override { return false; }
   FieldSet reads() const override { return {Field::Density}; }
   FieldSet fields() const override { return {Field::Density, Field::Acceleration}; }
   void run(StepContext<D>& ctx) override {

@@ -27,6 +27,11 @@ class TaitPressure : public Phase<D> {
  public:
   explicit TaitPressure(TaitEos eos) : eos_(eos) {}
   std::string name() const override { return "density+tait"; }
+  /// Wall densities are computed but never read (walls mirror the fluid's p and rho).
+  bool wall_neighbours() const override { return false; }
+  /// W is read by this phase alone, but the neighbour list evaluates it vectorised: cached
+  /// (measured: evaluating it in the density loop made the 3D dam break ~14 % slower).
+  bool cached_g() const override { return false; }
   FieldSet fields() const override { return {Field::Density, Field::Pressure}; }
   FieldSet refresh_after() const override { return {Field::Density, Field::Pressure}; }
   void run(StepContext<D>& ctx) override {
@@ -45,6 +50,8 @@ template <int D>
 class SymmetricPressureForce : public Phase<D> {
  public:
   std::string name() const override { return "pressure-force"; }
+  bool wall_neighbours() const override { return false; }
+  bool cached_w() const override { return false; }
   FieldSet reads() const override { return {Field::Density, Field::Pressure}; }
   FieldSet fields() const override {
     return {Field::Density, Field::Pressure, Field::Acceleration};

@@ -1,0 +1,413 @@
+#!/usr/bin/python3
+"""Side-by-side benchmark of the 3D dam break (cases/dam_break_3d.yaml, issue 8).
+
+    scripts/bench.py END_TIME [--methods wcsph,pcisph,hybrid] [--ranks 1,2]
+                              [--before BINARY] [--no-splishsplash] [--skin S] [--write]
+
+Runs the case to END_TIME simulated seconds with each hybridsph method on 1 and 2 ranks
+(1 rank pinned to core 0, 2 ranks to cores 0,1 with taskset), and, where the optional
+pysplishsplash==2.19.0 installs into the script's own venv (build/bench-venv: benchmarks
+only, never a build or test dependency), SPlisHSPlasH's WCSPH and DFSPH on the same scene
+in the same invocation, single-threaded on core 0. --before BINARY adds a WCSPH 1-rank run
+of another hybridsph build (e.g. the one before issue 8) for the per-phase table.
+
+Per solver: wall and CPU seconds per simulated second per core, fluid particle-steps per
+second, steps and mean dt, average and max density error (compression (rho - rho0)/rho0,
+clipped at 0, of the fluid, averaged over the particles and over the samples every 0.01 s;
+max over the same samples), peak memory per particle (max RSS from /usr/bin/time, total and
+net of the process's baseline: hybridsph --version, or python importing pysplishsplash),
+and the hybridsph / SPlisHSPlasH ratios. --write puts the tables, the plot
+docs/bench_dam_break_3d.png and the per-phase tables into docs/benchmarks.md (replacing only
+the section this script wrote before). The machine is shared: compare ratios of one run.
+"""
+import argparse
+import glob
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BINARY = os.path.join(ROOT, "build", "release", "hybridsph")
+CASE = os.path.join(ROOT, "cases", "dam_break_3d.yaml")
+VENV = os.path.join(ROOT, "build", "bench-venv")
+VPY = os.path.join(VENV, "bin", "python")
+DOC = os.path.join(ROOT, "docs", "benchmarks.md")
+PLOT = os.path.join(ROOT, "docs", "bench_dam_break_3d.png")
+GLDISPATCH = "/usr/lib/x86_64-linux-gnu/libGLdispatch.so.0"
+SAMPLE = 0.01  # density samples every SAMPLE simulated seconds
+BEGIN, END = "<!-- bench.py: begin -->", "<!-- bench.py: end -->"
+
+# The scene of cases/dam_break_3d.yaml (kept in step with it by hand).
+DX = 0.6 / 27
+TANK = (2.4, 2.0, 0.6)
+COLUMN = (0.6, 1.2, 0.6)
+RHO0 = 1000.0
+
+
+# --------------------------------------------------------------------------------------------
+# The venv (numpy, h5py, matplotlib; pysplishsplash optional)
+# --------------------------------------------------------------------------------------------
+def ensure_venv(splishsplash):
+    if not os.path.exists(VPY):
+        subprocess.run([sys.executable, "-m", "venv", VENV], check=True)
+    def have(mod, preload=False):
+        env = dict(os.environ)
+        if preload:
+            env["LD_PRELOAD"] = GLDISPATCH
+        return subprocess.run([VPY, "-c", f"import {mod}"], env=env, capture_output=True).returncode == 0
+    if not all(have(m) for m in ("numpy", "h5py", "matplotlib")):
+        subprocess.run([VPY, "-m", "pip", "install", "-q", "numpy", "h5py", "matplotlib"], check=True)
+    if not splishsplash:
+        return False
+    if not have("pysplishsplash", preload=True):
+        r = subprocess.run([VPY, "-m", "pip", "install", "-q", "pysplishsplash==2.19.0"])
+        if r.returncode != 0:
+            print("pysplishsplash==2.19.0 did not install: SPlisHSPlasH rows left out", file=sys.stderr)
+            return False
+    return have("pysplishsplash", preload=True)
+
+
+# --------------------------------------------------------------------------------------------
+# SPlisHSPlasH worker (runs inside the venv, one process per solver)
+# --------------------------------------------------------------------------------------------
+def splishsplash_scene(method, end, out):
+    models = os.path.join(VENV, "bin", "data", "models", "UnitBox.obj")
+    wc = method == "wcsph"
+    scene = {
+        "Configuration": {
+            "particleRadius": DX / 2,  # spacing 2 r = dx; cubic kernel, support 4 r = 2 dx
+            "simulationMethod": 0 if wc else 4,  # 0 WCSPH, 4 DFSPH
+            "gravitation": [0, -9.81, 0],
+            "cflMethod": 1,
+            "cflFactor": 1,
+            "cflMaxTimeStepSize": 0.00025 if wc else 0.005,
+            "boundaryHandlingMethod": 0,  # Akinci et al. 2012 boundary particles, as hybridsph
+            "kernel": 0, "gradKernel": 0,  # cubic spline
+            "stopAt": end,
+            "enablePartioExport": False, "enableVTKExport": False, "enableStateExport": False,
+            "numberOfStepsPerRenderUpdate": 1,
+        },
+        "Materials": [{"id": "Fluid", "density0": RHO0, "viscosityMethod": 1, "viscosity": 0.01}],
+        "RigidBodies": [{
+            "geometryFile": models,
+            "translation": [TANK[0] / 2, TANK[1] / 2, TANK[2] / 2],
+            "scale": list(TANK),
+            "isDynamic": False, "isWall": True, "mapInvert": True,
+            "mapThickness": 0.0, "mapResolution": [30, 30, 30],
+        }],
+        # SPlisHSPlasH fills a block with (end - start) / (2 r) - 1 particles per axis, from
+        # start + 2 r: start and end one radius outside give 27 x 54 x 27 at (i + 1/2) dx.
+        "FluidBlocks": [{"denseMode": 0, "start": [-DX / 2] * 3,
+                         "end": [c + DX / 2 for c in COLUMN]}],
+    }
+    path = os.path.join(out, f"splishsplash_{method}.json")
+    with open(path, "w") as f:
+        json.dump(scene, f, indent=1)
+    return path
+
+
+def splishsplash_worker(method, end, out):
+    """Runs the scene through SimulatorBase.run() (set-up, the stepping loop, clean-up) with a
+    per-step callback that times the loop (from the end of the first step to the end of the
+    last, so set-up is excluded as in hybridsph's timers) and samples the density."""
+    import time
+    import numpy as np
+    import pysplishsplash as sph
+    scene = splishsplash_scene(method, end, out)
+    base = sph.Exec.SimulatorBase()
+    base.init(sceneFile=scene, useGui=False, initialPause=False, stopAt=end, outputDir=out,
+              useCache=False)
+    base.setValueFloat(base.STOP_AT, end)
+    st = {"calls": 0, "samples": [], "next": SAMPLE, "sampling": 0.0}
+
+    def step():
+        now = time.perf_counter()
+        tm = sph.TimeManager.getCurrent()
+        t = tm.getTime()
+        if st["calls"] == 0:
+            sim = sph.Simulation.getCurrent()
+            fm = sim.getFluidModel(0)
+            st.update(wall0=now, cpu0=time.process_time(), t0=t, fm=fm, n=fm.numActiveParticles(),
+                      nb=sum(sim.getBoundaryModel(k).numberOfParticles()
+                             for k in range(sim.numberOfBoundaryModels())))
+        st["calls"] += 1
+        st.update(wall1=now, cpu1=time.process_time(), t1=t)
+        if t >= st["next"] - 1e-9:
+            fm = st["fm"]
+            rho = np.frombuffer(fm.getFieldBuffer("density"), dtype=np.float32, count=st["n"])
+            err = np.clip(rho / fm.getDensity0() - 1.0, 0.0, None)
+            st["samples"].append((t, float(err.mean()), float(err.max())))
+            st["next"] += SAMPLE
+            st["sampling"] += time.perf_counter() - now
+
+    base.setTimeStepCB(step)
+    base.run()
+    json.dump({"solver": "SPlisHSPlasH " + ("WCSPH" if method == "wcsph" else "DFSPH"),
+               "n_fluid": st["n"], "n_wall": st["nb"], "steps": st["calls"] - 1,
+               "time": st["t1"] - st["t0"], "wall": st["wall1"] - st["wall0"] - st["sampling"],
+               "cpu": st["cpu1"] - st["cpu0"], "samples": st["samples"]},
+              open(os.path.join(out, "result.json"), "w"))
+
+
+# --------------------------------------------------------------------------------------------
+# Runs
+# --------------------------------------------------------------------------------------------
+def timed(cmd, out, env=None):
+    """Runs cmd under /usr/bin/time; returns (max RSS in bytes, user + sys seconds)."""
+    tfile = os.path.join(out, "time.txt")
+    subprocess.run(["/usr/bin/time", "-f", "%M %U %S", "-o", tfile] + cmd, env=env, check=True)
+    rss_kb, user, sys_s = open(tfile).read().split()[-3:]
+    return int(rss_kb) * 1024, float(user) + float(sys_s)
+
+
+def hybridsph_densities(out):
+    import h5py
+    import numpy as np
+    samples = []
+    for f in sorted(glob.glob(os.path.join(out, "snapshot_*.h5"))):
+        h = h5py.File(f, "r")
+        t = float(h.attrs["time"]) if "time" in h.attrs else None
+        rho = h["fluid/density"][:]
+        err = np.clip(rho / RHO0 - 1.0, 0.0, None)
+        samples.append((t, float(err.mean()), float(err.max())))
+    return samples[1:]  # the initial snapshot is not a sample of the flow
+
+
+def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None):
+    out = os.path.join(tmp, f"{label or 'hybridsph'}_{method}_np{ranks}")
+    os.makedirs(out, exist_ok=True)
+    cores = "0" if ranks == 1 else "0,1"
+    cmd = ["taskset", "-c", cores, "mpirun", "--bind-to", "none", "-np", str(ranks), binary, CASE,
+           "--output", out, "--quiet", "--set", f"time.end={end}", "--set", f"method.type={method}",
+           "--set", f"output.interval={SAMPLE}"]
+    if skin is not None and label is None:
+        cmd += ["--skin", str(skin)]
+    rss, cpu = timed(cmd, out, env)
+    s = json.load(open(os.path.join(out, "summary.json")))
+    return {"solver": f"hybridsph {method}" + (f" ({label})" if label else ""), "ranks": ranks,
+            "n_fluid": s["particles"]["fluid"], "n_wall": s["particles"]["wall"],
+            "steps": s["steps"], "time": s["time"], "wall": s["wall_seconds"], "cpu": cpu,
+            "rss": rss, "samples": hybridsph_densities(out), "run_max": s["max_density_error"],
+            "timers": s["timers"], "counters": s.get("counters", {}), "cmd": cmd}
+
+
+def run_splishsplash(method, end, tmp):
+    out = os.path.join(tmp, f"splishsplash_{method}")
+    os.makedirs(out, exist_ok=True)
+    env = dict(os.environ, LD_PRELOAD=GLDISPATCH, OMP_NUM_THREADS="1")
+    cmd = ["taskset", "-c", "0", VPY, os.path.abspath(__file__), "--worker", method, str(end), out]
+    rss, _ = timed(cmd, out, env)
+    r = json.load(open(os.path.join(out, "result.json")))
+    r.update(ranks=1, rss=rss, cmd=cmd)
+    return r
+
+
+def baseline_rss(env):
+    tmp = tempfile.mkdtemp(prefix="hybridsph_bench_rss_")
+    hyb, _ = timed([BINARY, "--version"], tmp, env)
+    return hyb
+
+
+def splishsplash_baseline_rss():
+    tmp = tempfile.mkdtemp(prefix="hybridsph_bench_rss_")
+    env = dict(os.environ, LD_PRELOAD=GLDISPATCH)
+    rss, _ = timed([VPY, "-c", "import numpy, pysplishsplash"], tmp, env)
+    return rss
+
+
+# --------------------------------------------------------------------------------------------
+# Tables
+# --------------------------------------------------------------------------------------------
+def figures(r, base_rss):
+    T = r["time"]
+    cores = r["ranks"]
+    avg = sum(s[1] for s in r["samples"]) / max(1, len(r["samples"]))
+    mx = max((s[2] for s in r["samples"]), default=0.0)
+    n = r["n_fluid"] + r["n_wall"]
+    return {
+        "wall_per_sim": r["wall"] * cores / T,
+        "cpu_per_sim": r["cpu"] / T,
+        "pss": r["n_fluid"] * r["steps"] / r["wall"],
+        "pss_core": r["n_fluid"] * r["steps"] / r["wall"] / cores,
+        "dt": T / r["steps"],
+        "avg_err": avg,
+        "max_err": mx,
+        "mem": r["rss"] / n if r["ranks"] == 1 else None,
+        "mem_net": (r["rss"] - base_rss) / n if r["ranks"] == 1 else None,
+    }
+
+
+def solver_table(results):
+    rows = ["| solver | ranks (cores) | fluid | wall | steps | mean dt [ms] | wall [s] | "
+            "wall s / sim s / core | CPU s / sim s | fluid particle-steps/s (per core) | "
+            "avg density error | max density error | peak memory / particle [B] (net) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in results:
+        f = r["fig"]
+        mem = f"{f['mem']:.0f} ({f['mem_net']:.0f})" if f["mem"] is not None else "—"
+        rows.append(
+            f"| {r['solver']} | {r['ranks']} | {r['n_fluid']} | {r['n_wall']} | {r['steps']} | "
+            f"{1000 * f['dt']:.3f} | {r['wall']:.1f} | {f['wall_per_sim']:.0f} | "
+            f"{f['cpu_per_sim']:.0f} | {f['pss']:.3g} ({f['pss_core']:.3g}) | "
+            f"{100 * f['avg_err']:.3f} % | {100 * f['max_err']:.2f} % | {mem} |")
+    return "\n".join(rows)
+
+
+def ratio_table(results):
+    def find(name, ranks=1):
+        return next((r for r in results if r["solver"] == name and r["ranks"] == ranks), None)
+    sw, sd = find("SPlisHSPlasH WCSPH"), find("SPlisHSPlasH DFSPH")
+    hw = find("hybridsph wcsph")
+    liquid = [r for r in results if r["solver"] in ("hybridsph pcisph", "hybridsph hybrid",
+                                                    "hybridsph dfsph", "hybridsph wcsph")
+              and r["ranks"] == 1]
+    rows = ["| figure | hybridsph | SPlisHSPlasH | ratio (hybridsph / SPlisHSPlasH) | target |",
+            "| --- | --- | --- | --- | --- |"]
+    if hw and sw:
+        a, b = hw["fig"]["pss_core"], sw["fig"]["pss_core"]
+        rows.append(f"| WCSPH fluid particle-steps/s per core | {a:.3g} | {b:.3g} | {a / b:.2f} | >= 2 |")
+        a, b = hw["fig"]["cpu_per_sim"], sw["fig"]["cpu_per_sim"]
+        rows.append(f"| WCSPH CPU s per sim s | {a:.0f} | {b:.0f} | {a / b:.2f} | |")
+    if liquid and sd:
+        best = min(liquid, key=lambda r: r["fig"]["wall_per_sim"])
+        a, b = best["fig"]["wall_per_sim"], sd["fig"]["wall_per_sim"]
+        rows.append(f"| fastest liquid method ({best['solver']}) wall s / sim s / core vs DFSPH | "
+                    f"{a:.0f} | {b:.0f} | {a / b:.2f} | <= 0.5 at avg density error <= 0.1 % "
+                    f"(here {100 * best['fig']['avg_err']:.3f} % vs {100 * sd['fig']['avg_err']:.3f} %) |")
+    one = {r["solver"]: r for r in results if r["ranks"] == 1}
+    for r in results:
+        if r["ranks"] == 2 and r["solver"] in one:
+            eff = one[r["solver"]]["wall"] / (2 * r["wall"])
+            rows.append(f"| strong scaling 1 -> 2 ranks, {r['solver']} | {100 * eff:.0f} % | | | >= 90 % |")
+    for r in results:
+        if r["fig"]["mem"] is not None and r["solver"].startswith("hybridsph"):
+            rows.append(f"| peak memory per particle, {r['solver']} (net of baseline) | "
+                        f"{r['fig']['mem']:.0f} B ({r['fig']['mem_net']:.0f} B) | "
+                        + (f"{sw['fig']['mem']:.0f} B ({sw['fig']['mem_net']:.0f} B)" if sw else "")
+                        + " | | <= 400 B at >= 1e5 particles |")
+    return "\n".join(rows)
+
+
+def phase_table(r):
+    t = r["timers"]
+    total = sum(v["max"] for v in t.values())
+    rows = [f"{r['solver']}, {r['ranks']} rank(s), {r['steps']} steps, wall {r['wall']:.1f} s"
+            + (f", neighbour rebuilds {r['counters']['neighbour_rebuild']['total']:.0f}"
+               if "neighbour_rebuild" in r["counters"] else "") + ":", "",
+            "| section | max over ranks [s] | share |", "| --- | --- | --- |"]
+    for k, v in t.items():
+        rows.append(f"| {k} | {v['max']:.3f} | {100 * v['max'] / total:.1f} % |")
+    return "\n".join(rows)
+
+
+def plot(results, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for r in results:
+        f = r["fig"]
+        marker = "s" if r["solver"].startswith("SPlisHSPlasH") else "o"
+        ax.scatter(f["wall_per_sim"], 100 * max(f["avg_err"], 1e-6), marker=marker)
+        ax.annotate(f"{r['solver']} np{r['ranks']}", (f["wall_per_sim"], 100 * max(f["avg_err"], 1e-6)),
+                    fontsize=7, xytext=(4, 3), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("wall seconds per simulated second per core")
+    ax.set_ylabel("average density error [%]")
+    ax.set_title("3D dam break (39,366 fluid particles)")
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def write_doc(text):
+    doc = open(DOC).read() if os.path.exists(DOC) else ""
+    block = f"{BEGIN}\n{text.strip()}\n{END}\n"
+    if BEGIN in doc and END in doc:
+        doc = doc[:doc.index(BEGIN)] + block + doc[doc.index(END) + len(END) + 1:]
+    else:
+        doc = doc.rstrip("\n") + "\n\n" + block
+    open(DOC, "w").write(doc)
+
+
+def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--worker":
+        splishsplash_worker(sys.argv[2], float(sys.argv[3]), sys.argv[4])
+        return
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("end", type=float, help="simulated end time [s]")
+    ap.add_argument("--methods", default="wcsph,pcisph,hybrid")
+    ap.add_argument("--ranks", default="1,2")
+    ap.add_argument("--before", help="another hybridsph binary: WCSPH 1 rank, for the phase table")
+    ap.add_argument("--skin", type=float, help="--skin of this build's runs (default: its own)")
+    ap.add_argument("--no-splishsplash", action="store_true")
+    ap.add_argument("--write", action="store_true", help="update docs/benchmarks.md and the plot")
+    args = ap.parse_args()
+    if os.path.realpath(sys.executable) != os.path.realpath(VPY):
+        have_sph = ensure_venv(not args.no_splishsplash)
+        os.execv(VPY, [VPY, os.path.abspath(__file__)] + sys.argv[1:]
+                 + ([] if have_sph else ["--no-splishsplash"]))
+    if not os.path.exists(BINARY):
+        sys.exit("no release build: run scripts/build.sh first")
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMP_NUM_THREADS="1")
+    tmp = tempfile.mkdtemp(prefix="hybridsph_bench_")
+    results = []
+    for method in args.methods.split(","):
+        for ranks in [int(r) for r in args.ranks.split(",")]:
+            print(f"hybridsph {method} on {ranks} rank(s) ...", flush=True)
+            results.append(run_hybridsph(BINARY, method, ranks, args.end, args.skin, tmp, env))
+    before = None
+    if args.before:
+        print("hybridsph wcsph (before) on 1 rank ...", flush=True)
+        before = run_hybridsph(args.before, "wcsph", 1, args.end, None, tmp, env, label="before")
+    sph_base = None
+    if not args.no_splishsplash:
+        sph_base = splishsplash_baseline_rss()
+        for method in ("wcsph", "dfsph"):
+            print(f"SPlisHSPlasH {method} ...", flush=True)
+            try:
+                results.append(run_splishsplash(method, args.end, tmp))
+            except subprocess.CalledProcessError as e:
+                print(f"SPlisHSPlasH {method} failed: {e}", file=sys.stderr)
+    hyb_base = baseline_rss(env)
+    for r in results + ([before] if before else []):
+        r["fig"] = figures(r, sph_base if r["solver"].startswith("SPlisHSPlasH") else hyb_base)
+
+    text = [f"## 3D dam break, side by side (scripts/bench.py)", "",
+            f"`scripts/bench.py {' '.join(a for a in sys.argv[1:])}` — cases/dam_break_3d.yaml to "
+            f"t = {args.end} s, release build; hybridsph 1 rank pinned to core 0 (`taskset -c 0 "
+            "mpirun -np 1`), 2 ranks to cores 0,1; SPlisHSPlasH 2.19 (pysplishsplash, float32, "
+            "1 thread, Akinci boundary particles, cubic kernel with support 2 dx) on core 0. "
+            "Wall times exclude set-up. The machine's 2 cores are shared with other sessions: "
+            "wall figures carry their load, CPU seconds (user + sys of the process tree) less so; "
+            "compare ratios within one run.", "",
+            f"Density error: compression max((rho - rho0) / rho0, 0) of the fluid, sampled every "
+            f"{SAMPLE} s of simulated time (mean over particles, then over samples; max over samples). "
+            "Memory: peak RSS (/usr/bin/time) over fluid + wall particles, 1-rank runs; net = minus "
+            f"the process's baseline (hybridsph --version: {hyb_base / 2**20:.0f} MB"
+            + (f"; python importing pysplishsplash: {sph_base / 2**20:.0f} MB" if sph_base else "")
+            + ").", "", solver_table(results), "", "### Ratios and targets", "",
+            ratio_table(results), "", f"![density error against cost]({os.path.basename(PLOT)})", ""]
+    text += ["### Where the time goes (WCSPH, 1 rank, summary.json timers)", ""]
+    if before:
+        text += ["Before issue 8 (`--before` binary):", "", phase_table(before), ""]
+    w1 = next((r for r in results if r["solver"] == "hybridsph wcsph" and r["ranks"] == 1), None)
+    if w1:
+        text += ["Now:", "", phase_table(w1), ""]
+    text = "\n".join(text)
+    print(text)
+    if args.write:
+        plot(results + ([before] if before else []), PLOT)
+        write_doc(text)
+        print(f"wrote {DOC} and {PLOT}")
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
