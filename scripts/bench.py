@@ -2,14 +2,20 @@
 """Side-by-side benchmark of the 3D dam break (cases/dam_break_3d.yaml, issue 8).
 
     scripts/bench.py END_TIME [--methods wcsph,pcisph,hybrid] [--ranks 1,2]
-                              [--before BINARY] [--no-splishsplash] [--skin S] [--write]
+                              [--before-rev REV | --before BINARY] [--skins 0,0.1,0.2,0.3]
+                              [--no-splishsplash] [--skin S] [--write]
 
 Runs the case to END_TIME simulated seconds with each hybridsph method on 1 and 2 ranks
 (1 rank pinned to core 0, 2 ranks to cores 0,1 with taskset), and, where the optional
 pysplishsplash==2.19.0 installs into the script's own venv (build/bench-venv: benchmarks
 only, never a build or test dependency), SPlisHSPlasH's WCSPH and DFSPH on the same scene
-in the same invocation, single-threaded on core 0. --before BINARY adds a WCSPH 1-rank run
-of another hybridsph build (e.g. the one before issue 8) for the per-phase table.
+in the same invocation, single-threaded on core 0. --before-rev REV builds that git
+revision (git archive into build/bench-before, release) and --before BINARY takes a ready
+build: either adds a WCSPH 1-rank run of it for the per-phase table (before / after). --skins
+adds WCSPH 1-rank runs at those Verlet skins (--skin, in units of the support radius; 0
+rebuilds the lists every step) for the skin table. 2-rank runs set OpenMPI's
+mpi_yield_when_idle (the cores are shared: a rank busy-polling for its peer would take the
+time slice the peer needs).
 
 Per solver: wall and CPU seconds per simulated second per core, fluid particle-steps per
 second, steps and mean dt, average and max density error (compression (rho - rho0)/rho0,
@@ -181,10 +187,11 @@ def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None):
     out = os.path.join(tmp, f"{label or 'hybridsph'}_{method}_np{ranks}")
     os.makedirs(out, exist_ok=True)
     cores = "0" if ranks == 1 else "0,1"
+    env = dict(env, OMPI_MCA_mpi_yield_when_idle="1") if ranks > 1 else env
     cmd = ["taskset", "-c", cores, "mpirun", "--bind-to", "none", "-np", str(ranks), binary, CASE,
            "--output", out, "--quiet", "--set", f"time.end={end}", "--set", f"method.type={method}",
            "--set", f"output.interval={SAMPLE}"]
-    if skin is not None and label is None:
+    if skin is not None:
         cmd += ["--skin", str(skin)]
     rss, cpu = timed(cmd, out, env)
     s = json.load(open(os.path.join(out, "summary.json")))
@@ -204,6 +211,35 @@ def run_splishsplash(method, end, tmp):
     r = json.load(open(os.path.join(out, "result.json")))
     r.update(ranks=1, rss=rss, cmd=cmd)
     return r
+
+
+def build_revision(rev):
+    """The release binary of git revision `rev`, built from `git archive` in build/bench-before."""
+    where = os.path.join(ROOT, "build", "bench-before", rev)
+    binary = os.path.join(where, "build", "release", "hybridsph")
+    if not os.path.exists(binary):
+        os.makedirs(where, exist_ok=True)
+        archive = subprocess.run(["git", "-C", ROOT, "archive", rev], check=True, capture_output=True)
+        subprocess.run(["tar", "-x", "-C", where], input=archive.stdout, check=True)
+        subprocess.run(["cmake", "--preset", "release"], cwd=where, check=True, stdout=subprocess.DEVNULL)
+        subprocess.run(["cmake", "--build", "--preset", "release", "--target", "hybridsph"], cwd=where,
+                       check=True, stdout=subprocess.DEVNULL)
+    return binary
+
+
+def skin_table(runs):
+    rows = ["| skin [H] | steps | neighbour rebuilds | wall [s] | CPU [s] | candidate search [s] | "
+            "pair selection [s] | phases [s] |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for skin, r in runs:
+        t = r["timers"]
+        get = lambda k: t.get(k, {}).get("max", 0.0)
+        phases = sum(v["max"] for k, v in t.items()
+                     if k not in ("migrate", "halo", "neighbours", "neighbour-select", "halo-refresh",
+                                  "integrate", "diagnostics", "output"))
+        rows.append(f"| {skin} | {r['steps']} | {r['counters'].get('neighbour_rebuild', {}).get('total', 0):.0f} | "
+                    f"{r['wall']:.1f} | {r['cpu']:.1f} | {get('neighbours'):.2f} | "
+                    f"{get('neighbour-select'):.2f} | {phases:.2f} |")
+    return "\n".join(rows)
 
 
 def baseline_rss(env):
@@ -344,6 +380,8 @@ def main():
     ap.add_argument("--methods", default="wcsph,pcisph,hybrid")
     ap.add_argument("--ranks", default="1,2")
     ap.add_argument("--before", help="another hybridsph binary: WCSPH 1 rank, for the phase table")
+    ap.add_argument("--before-rev", help="git revision to build and run as --before")
+    ap.add_argument("--skins", help="WCSPH 1-rank runs at these Verlet skins [H], e.g. 0,0.1,0.2,0.3")
     ap.add_argument("--skin", type=float, help="--skin of this build's runs (default: its own)")
     ap.add_argument("--no-splishsplash", action="store_true")
     ap.add_argument("--write", action="store_true", help="update docs/benchmarks.md and the plot")
@@ -363,9 +401,17 @@ def main():
             print(f"hybridsph {method} on {ranks} rank(s) ...", flush=True)
             results.append(run_hybridsph(BINARY, method, ranks, args.end, args.skin, tmp, env))
     before = None
+    if args.before_rev:
+        print(f"building {args.before_rev} ...", flush=True)
+        args.before = build_revision(args.before_rev)
     if args.before:
         print("hybridsph wcsph (before) on 1 rank ...", flush=True)
         before = run_hybridsph(args.before, "wcsph", 1, args.end, None, tmp, env, label="before")
+    skins = []
+    for skin in (args.skins.split(",") if args.skins else []):
+        print(f"hybridsph wcsph, skin {skin} ...", flush=True)
+        skins.append((skin, run_hybridsph(BINARY, "wcsph", 1, args.end, float(skin), tmp, env,
+                                          label=f"skin{skin}")))
     sph_base = None
     if not args.no_splishsplash:
         sph_base = splishsplash_baseline_rss()
@@ -394,9 +440,16 @@ def main():
             + (f"; python importing pysplishsplash: {sph_base / 2**20:.0f} MB" if sph_base else "")
             + ").", "", solver_table(results), "", "### Ratios and targets", "",
             ratio_table(results), "", f"![density error against cost]({os.path.basename(PLOT)})", ""]
+    if skins:
+        text += ["### Verlet skin (WCSPH, 1 rank)", "",
+                 "Candidates within (1 + skin) H, rebuilt when a particle has moved more than "
+                 "skin H / 2; skin 0 is the cheaper per-step build (rebuilt every step, same code: "
+                 "no r^2 vector, walls without lists, positions gathered in cell order).", "",
+                 skin_table(skins), ""]
     text += ["### Where the time goes (WCSPH, 1 rank, summary.json timers)", ""]
     if before:
-        text += ["Before issue 8 (`--before` binary):", "", phase_table(before), ""]
+        text += [f"Before issue 8 ({'revision ' + args.before_rev if args.before_rev else '`--before` binary'}, "
+                 "its default 3 wall layers):", "", phase_table(before), ""]
     w1 = next((r for r in results if r["solver"] == "hybridsph wcsph" and r["ranks"] == 1), None)
     if w1:
         text += ["Now:", "", phase_table(w1), ""]
