@@ -431,14 +431,16 @@ def main():
             "mpirun -np 1`), 2 ranks to cores 0,1; SPlisHSPlasH 2.19 (pysplishsplash, float32, "
             "1 thread, Akinci boundary particles, cubic kernel with support 2 dx) on core 0. "
             "Wall times exclude set-up. The machine's 2 cores are shared with other sessions: "
-            "wall figures carry their load, CPU seconds (user + sys of the process tree) less so; "
-            "compare ratios within one run.", "",
+            "wall figures carry their load, CPU seconds less so (hybridsph: user + sys of the whole "
+            "process tree, set-up and mpirun included; SPlisHSPlasH: process time of the stepping "
+            "loop); compare ratios within one run.", "",
             f"Density error: compression max((rho - rho0) / rho0, 0) of the fluid, sampled every "
             f"{SAMPLE} s of simulated time (mean over particles, then over samples; max over samples). "
             "Memory: peak RSS (/usr/bin/time) over fluid + wall particles, 1-rank runs; net = minus "
             f"the process's baseline (hybridsph --version: {hyb_base / 2**20:.0f} MB"
             + (f"; python importing pysplishsplash: {sph_base / 2**20:.0f} MB" if sph_base else "")
-            + ").", "", solver_table(results), "", "### Ratios and targets", "",
+            + ").", "", solver_table(results + ([before] if before else [])), "",
+            "### Ratios and targets", "",
             ratio_table(results), "", f"![density error against cost]({os.path.basename(PLOT)})", ""]
     if skins:
         text += ["### Verlet skin (WCSPH, 1 rank)", "",
