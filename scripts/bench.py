@@ -451,7 +451,7 @@ def main():
     text += ["### Where the time goes (WCSPH, 1 rank, summary.json timers)", ""]
     if before:
         text += [f"Before issue 8 ({'revision ' + args.before_rev if args.before_rev else '`--before` binary'}, "
-                 "its default 3 wall layers):", "", phase_table(before), ""]
+                 "the same case file):", "", phase_table(before), ""]
     w1 = next((r for r in results if r["solver"] == "hybridsph wcsph" and r["ranks"] == 1), None)
     if w1:
         text += ["Now:", "", phase_table(w1), ""]
