@@ -129,7 +129,7 @@ double lattice_kernel_sum(LatticeKind lattice, KernelKind kind, double support_o
 
 LatticeKind fluid_lattice(const Case& c) {
   if (c.lattice) return *c.lattice;
-  return c.method.room->default_lattice();
+  return c.method.room->default_lattice_for(c);
 }
 
 double lattice_kernel_sum(int dim, LatticeKind lattice, KernelKind kind, double support_over_dx) {

@@ -45,6 +45,9 @@ class MethodRoom {
   virtual std::shared_ptr<const MethodParams> read(const config::Map& m) const = 0;
   /// The fluid lattice when resolution.lattice is not set.
   virtual LatticeKind default_lattice() const { return LatticeKind::Cubic; }
+  /// The same when it depends on the room's parameters (the hybrid's reading); the default
+  /// asks default_lattice().
+  virtual LatticeKind default_lattice_for(const Case&) const { return default_lattice(); }
   /// Whether a fluid block's pressure must be positive (a gas: it sets the internal energy).
   virtual bool compressible() const { return false; }
   /// Sets r.v_ref and r.c0 (the signal speed of the CFL step) from the scene's numbers.

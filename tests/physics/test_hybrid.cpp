@@ -40,7 +40,7 @@ TEST(HybridTankTest, HydrostaticAtRest) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const Case c = parse_case(std::string(HYBRIDSPH_SOURCE_DIR) + "/cases/hydrostatic_2d.yaml",
-                            {"time.end=0.5", "output.interval=0.25"});
+                            {"method.reading=paper", "time.end=0.5", "output.interval=0.25"});
   const auto dir = run_in_temp_dir(c, "hybrid_tank");
   ASSERT_FALSE(dir.empty());
   if (rank == 0) {
@@ -98,7 +98,7 @@ kernel: {type: cubic, support: 2.6}
 fluid: [{box: {lo: [0, 0], hi: [0.15, 0.15]}}]
 walls: {sides: [x-, x+, y-, y+], layers: 3}
 material: {rho0: 1000}
-method: {type: hybrid, clamp: true}
+method: {type: hybrid, reading: paper, clamp: true}
 time: {end: 10, dt: 1.0e-4, max_steps: 2000}
 output: {interval: 0.01, fields: [velocity, acceleration]}
 effects: {gravity: [0, -9.81]}

@@ -1,0 +1,45 @@
+# The liquid battery (issue 7; tests/liquid/test_liquid.cpp): one binary, run per method or
+# reading on 2 ranks. Label: liquid; the long variants (LiquidSlow.*) also slow.
+# A new method is one liquid_method() line: a name and its --set overrides (';'-separated).
+add_executable(test_liquid ${CMAKE_CURRENT_SOURCE_DIR}/test_liquid.cpp
+                           ${HYBRIDSPH_SOURCE_DIR}/tests/mpi/mpi_main.cpp)
+target_link_libraries(test_liquid PRIVATE hybridsph_core hybridsph_warnings GTest::gtest)
+target_compile_definitions(test_liquid PRIVATE HYBRIDSPH_SOURCE_DIR="${HYBRIDSPH_SOURCE_DIR}")
+target_include_directories(test_liquid PRIVATE ${HYBRIDSPH_SOURCE_DIR}/tests)
+
+# liquid_method(NAME SET [KNOWN_FAILURE]): ctest entries liquid_NAME_np2 (fast checks) and
+# liquid_NAME_slow_np2 (label slow). KNOWN_FAILURE registers both as expected failures
+# (WILL_FAIL, label known_failure): the measured numbers are in docs/method.md.
+function(liquid_method name set)
+  foreach(variant fast slow)
+    if(variant STREQUAL fast)
+      set(test liquid_${name}_np2)
+      set(filter "Liquid.*")
+      set(labels "liquid;physics")
+    else()
+      set(test liquid_${name}_slow_np2)
+      set(filter "LiquidSlow.*")
+      set(labels "liquid;physics;slow")
+    endif()
+    if(ARGC GREATER 2)
+      list(APPEND labels known_failure)
+    endif()
+    add_test(NAME ${test} COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_liquid>
+                                  --gtest_filter=${filter})
+    # the ';' of the overrides must survive as one environment value
+    string(REPLACE ";" "\\;" set_escaped "${set}")
+    set_tests_properties(${test} PROPERTIES LABELS "${labels}" PROCESSORS 2 TIMEOUT 1800
+      ENVIRONMENT "${HYBRIDSPH_MPI_ENV};HYBRIDSPH_LIQUID_SET=${set_escaped}")
+    if(ARGC GREATER 2)
+      set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE)
+    endif()
+  endforeach()
+endfunction()
+
+liquid_method(wcsph "method.type=wcsph")
+liquid_method(pcisph "method.type=pcisph")
+# The paper's reading is an elastic solid: the battery's negative control (docs/method.md).
+liquid_method(hybrid_paper "method.type=hybrid;method.reading=paper" KNOWN_FAILURE)
+# The default reading (eos today; add liquid_method(hybrid_eos ...) if the default changes).
+liquid_method(hybrid_default "method.type=hybrid")
+liquid_method(hybrid_projection "method.type=hybrid;method.reading=projection")
