@@ -28,6 +28,7 @@
 #pragma once
 
 #include "hybridsph/phase.hpp"
+#include "methods/hybrid/method.hpp"  // HybridParams, which phases.hpp uses
 #include "methods/hybrid/phases.hpp"
 #include "methods/hybrid/potential.hpp"
 #include "methods/shared/newmark.hpp"
