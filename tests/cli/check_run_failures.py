@@ -130,11 +130,11 @@ def main():
         check_diverged(c, "diverged_dt", dam, ["--set", "time.dt=0.01", "--set", "time.end=0.1",
                                               "--set", "output.interval=0.01"],
                        "left the domain")
-        # The hybrid with eta = 1e-6: its pair potential is a million times too stiff for the
+        # The paper's hybrid reading with eta = 1e-6: its pair potential is a million times too stiff for the
         # CFL step of its own c0 and gains energy from the first steps.
         check_diverged(c, "diverged_energy", dam,
-                       ["--set", "method.type=hybrid", "--set", "method.eta=1e-6", "--set",
-                        "time.end=0.005"], "energy budget")
+                       ["--set", "method.type=hybrid", "--set", "method.reading=paper", "--set",
+                        "method.eta=1e-6", "--set", "time.end=0.005"], "energy budget")
 
         proc = c.run(dam, None, "--validate", "--set", "time.dt=0.01")
         problems = []
