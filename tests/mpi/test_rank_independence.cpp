@@ -74,8 +74,8 @@ effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
                         "dam");
 }
 
-// The hybrid method: pair potential, clamp (Jacobi corrections of positions and velocities),
-// Newmark density and damped viscosity, on a collapsing column.
+// The hybrid method, the paper's reading: pair potential, clamp (Jacobi corrections of positions
+// and velocities), Newmark density and damped viscosity, on a collapsing column.
 TEST(RankIndependenceTest, HybridDamBreakBitwise) {
   expect_same_positions(R"(
 dimension: 2
@@ -85,7 +85,7 @@ kernel: {type: cubic, support: 2.6}
 fluid: [{box: {lo: [0, 0], hi: [0.3, 0.4]}}]
 walls: {sides: [x-, x+, y-], layers: 3}
 material: {rho0: 1000}
-method: {type: hybrid}
+method: {type: hybrid, reading: paper}
 time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
@@ -110,6 +110,44 @@ output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 )",
                         "dfsph_dam");
+}
+
+// The hybrid method, the eos reading: EOS on the displacement density, core and cohesion pair
+// forces, clamp on the core.
+TEST(RankIndependenceTest, HybridEosDamBreakBitwise) {
+  expect_same_positions(R"(
+dimension: 2
+domain: {lo: [0, 0], hi: [1.2, 0.6]}
+resolution: {dx: 0.02}
+kernel: {type: cubic, support: 2.6}
+fluid: [{box: {lo: [0, 0], hi: [0.3, 0.4]}}]
+walls: {sides: [x-, x+, y-], layers: 3}
+material: {rho0: 1000}
+method: {type: hybrid, reading: eos}
+time: {end: 10, cfl: 0.25, max_steps: 200}
+output: {interval: 100, fields: [velocity, density, pressure]}
+effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
+)",
+                        "hybrid_eos_dam");
+}
+
+// The hybrid method, the projection reading: Jacobi density projection (a global
+// reduction decides the passes), cohesion.
+TEST(RankIndependenceTest, HybridProjectionDamBreakBitwise) {
+  expect_same_positions(R"(
+dimension: 2
+domain: {lo: [0, 0], hi: [1.2, 0.6]}
+resolution: {dx: 0.02}
+kernel: {type: cubic, support: 2.6}
+fluid: [{box: {lo: [0, 0], hi: [0.3, 0.4]}}]
+walls: {sides: [x-, x+, y-], layers: 3}
+material: {rho0: 1000}
+method: {type: hybrid, reading: projection}
+time: {end: 10, cfl: 0.25, max_steps: 200}
+output: {interval: 100, fields: [velocity, density, pressure]}
+effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
+)",
+                        "hybrid_projection_dam");
 }
 
 TEST(RankIndependenceTest, DamBreak3DBitwise) {
