@@ -38,6 +38,7 @@ endfunction()
 
 liquid_method(wcsph "method.type=wcsph")
 liquid_method(pcisph "method.type=pcisph")
+liquid_method(dfsph "method.type=dfsph")
 # The paper's reading is an elastic solid: the battery's negative control (docs/method.md).
 liquid_method(hybrid_paper "method.type=hybrid;method.reading=paper" KNOWN_FAILURE)
 # The default reading (eos today; add liquid_method(hybrid_eos ...) if the default changes).
