@@ -27,8 +27,9 @@ using namespace config;
 
 // --- the sections of a case file --------------------------------------------------------------
 
-const Names kTopKeys{"name",  "dimension", "domain", "periodic", "resolution", "kernel", "fluid",
-                     "walls", "material",  "method", "time",     "output",     "effects"};
+const Names kTopKeys{"name",   "dimension", "domain",  "periodic",     "resolution",
+                     "kernel", "fluid",     "walls",   "material",     "method",
+                     "time",   "output",    "effects", "decomposition"};
 
 // Ranges of the physical inputs: wide enough for any liquid or gas case in SI units, narrow
 // enough that no product the solver forms (rho0 c0^2, m v^2, cells per axis, ...) leaves the
@@ -329,6 +330,13 @@ Case read_case(const YAML::Node& root, Reader& reader) {
   read_fluid(m.need("fluid", "a list of fluid blocks"), c);
   if (auto w = m.get("walls")) read_walls(*w, c);
   if (auto e = m.get("effects")) read_effects(*e, c);
+  if (auto d = m.get("decomposition")) {
+    Map dm(*d, Names{"type", "imbalance"});
+    if (auto t = dm.get("type"))
+      c.decomposition.type = t->choice(std::vector<std::pair<std::string, DecompositionSpec::Type>>{
+          {"slabs", DecompositionSpec::Type::Slabs}, {"metis", DecompositionSpec::Type::Metis}});
+    if (auto x = dm.get("imbalance")) c.decomposition.imbalance = x->number(above(1));
+  }
 
   // run control
   {

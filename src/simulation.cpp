@@ -83,7 +83,6 @@ class Simulation {
  public:
   static constexpr std::int64_t kSortInterval = 20;      ///< steps between re-sorts by cell
   static constexpr std::int64_t kBalanceInterval = 100;  ///< steps between balance checks
-  static constexpr double kBalanceTolerance = 1.05;      ///< re-cut above max/mean particles
 
   Simulation(MPI_Comm comm, const Case& c, const RunOptions& options)
       : comm_(comm),
@@ -178,6 +177,7 @@ class Simulation {
           !last,
           {}};
       ctx.counters.max["neighbour_rebuild"] = rebuilt_ ? 1.0 : 0.0;  // total: rebuilds
+      publish_balance(ctx.counters);
       // gas: Phase::prepare once, on the first step's halo and neighbours (initial u).
       if (st.step == 0)
         for (std::size_t k = 0; k < phases_.size(); ++k)
@@ -443,7 +443,7 @@ class Simulation {
     generate_scene(case_, [&](const SeedParticle& s) {
       if (k++ % nranks_ == rank_) share.push_back(from3<D>(s.x));
     });
-    decomposition_ = slab_decomposition<D>(comm_, grid_, share, longest_axis(grid_));
+    decomposition_ = decompose(share);
     // Second pass: keep what this rank owns.
     particles_.enable(particle_fields_);
     generate_scene(case_, [&](const SeedParticle& s) {
@@ -460,8 +460,19 @@ class Simulation {
     if (case_.walls.any() && !walls_cover_support(case_)) set_wall_masses();
   }
 
-  /// Re-cuts the slabs at the current particle-count quantiles when the most loaded rank holds
-  /// more than kBalanceTolerance times the mean (the flow moves particles between slabs).
+  // --- decomposition (slabs or METIS, case key `decomposition`) ------------------------------
+
+  /// The cell -> rank map the case asks for, from the work counts of `positions` (this rank's
+  /// share; the counts are reduced over ranks inside). Collective.
+  Decomposition decompose(const std::vector<Vec<D>>& positions) const {
+    if (case_.decomposition.type == DecompositionSpec::Type::Metis)
+      return metis_decomposition<D>(comm_, grid_, positions);
+    return slab_decomposition<D>(comm_, grid_, positions, longest_axis(grid_));
+  }
+
+  /// Re-partitions (slabs re-cut at the current particle-count quantiles, or METIS on the
+  /// current counts per cell) when the most loaded rank holds more than
+  /// decomposition.imbalance times the mean (the flow moves particles between subdomains).
   /// Results do not change, only who computes them.
   void rebalance() {
     if (nranks_ == 1) return;
@@ -470,15 +481,28 @@ class Simulation {
     MPI_Allreduce(MPI_IN_PLACE, &counts[0], 1, MPI_LONG_LONG, MPI_MAX, comm_);
     MPI_Allreduce(MPI_IN_PLACE, &counts[1], 1, MPI_LONG_LONG, MPI_SUM, comm_);
     if (static_cast<double>(counts[0]) <=
-        kBalanceTolerance * static_cast<double>(counts[1]) / nranks_)
+        case_.decomposition.imbalance * static_cast<double>(counts[1]) / nranks_)
       return;
     particles_.drop_ghosts();
-    decomposition_ = slab_decomposition<D>(comm_, grid_, particles_.x, longest_axis(grid_));
+    decomposition_ = decompose(particles_.x);
     comm_before_.seconds += halo_->stats().seconds;
     comm_before_.bytes_sent += halo_->stats().bytes_sent;
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
     ++rebalances_;
   }
+
+  /// Balance and halo volume of this step, as run counters (summary.json "counters"): the
+  /// particles of the most loaded rank ("rank_particles_max"; the mean is n / ranks) and the
+  /// ghost copies made by the halo ("ghosts", summed over ranks; "rank_ghosts_max").
+  void publish_balance(PhaseCounters& counters) const {
+    if (nranks_ == 1) return;
+    counters.max["rank_particles_max"] = static_cast<double>(particles_.n_local);
+    const double ghosts = static_cast<double>(particles_.size() - particles_.n_local);
+    counters.sum["ghosts"] = ghosts;
+    counters.max["rank_ghosts_max"] = ghosts;
+  }
+
+  // --- end of decomposition ------------------------------------------------------------------
 
   /// Reorders the local particles by cell (then id) so that neighbours sit close in memory.
   /// Results do not depend on storage order, only speed does.

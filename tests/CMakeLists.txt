@@ -29,7 +29,8 @@ target_compile_definitions(unit_tests PRIVATE HYBRIDSPH_SOURCE_DIR="${PROJECT_SO
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                      DISCOVERY_TIMEOUT 30)
 
-# MPI tests: tests/mpi/test_NAME.cpp becomes one binary run on 1, 2 and 3 ranks. Label: mpi.
+# MPI tests: tests/mpi/test_NAME.cpp becomes one binary run on 1, 2 and 3 ranks (the rank
+# independence test also on 4 and 8). Label: mpi.
 file(GLOB MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.cpp)
 foreach(src ${MPI_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -37,11 +38,22 @@ foreach(src ${MPI_SOURCES})
   target_link_libraries(${name} PRIVATE hybridsph_core hybridsph_warnings GTest::gtest)
   target_compile_definitions(${name} PRIVATE HYBRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  foreach(np 1 2 3)
+  set(rank_counts 1 2 3)
+  # Rank independence (every method, slabs and METIS) also on 4 and 8 ranks, oversubscribed on
+  # a small machine; the 8-rank run is slow there (label slow).
+  if(name STREQUAL "test_rank_independence")
+    list(APPEND rank_counts 4 8)
+  endif()
+  foreach(np ${rank_counts})
+    set(labels mpi)
+    if(np GREATER 4)
+      set(labels "mpi;slow")
+    endif()
     add_test(NAME ${name}_np${np}
              COMMAND ${HYBRIDSPH_MPIEXEC} -n ${np} $<TARGET_FILE:${name}>)
-    set_tests_properties(${name}_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
-                                                   PROCESSORS ${np} TIMEOUT 300)
+    set_tests_properties(${name}_np${np} PROPERTIES LABELS "${labels}" ENVIRONMENT
+                                                   "${HYBRIDSPH_MPI_ENV}" PROCESSORS ${np}
+                                                   TIMEOUT 900)
   endforeach()
 endforeach()
 

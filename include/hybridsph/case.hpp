@@ -107,6 +107,15 @@ struct Output {
   std::vector<std::string> fields{"velocity", "density", "pressure"};
 };
 
+/// How the cells are shared among the ranks (hybridsph/decomposition.hpp). Results never depend
+/// on it, only the balance of work and the halo volume do.
+struct DecompositionSpec {
+  enum class Type { Slabs, Metis } type = Type::Slabs;
+  /// Re-partition when the most loaded rank holds more than this times the mean particle count
+  /// (checked every 100 steps).
+  double imbalance = 1.05;
+};
+
 /// Effects a scene may name. Each one that is unset is never constructed.
 struct Effects {
   std::optional<Real3> gravity;  ///< acceleration vector
@@ -135,6 +144,7 @@ struct Case {
   Time time;
   Output output;
   Effects effects;
+  DecompositionSpec decomposition;
   /// Where each key path was given: "FILE:LINE" or "--set KEY", and the line (0 for --set).
   std::map<std::string, std::pair<std::string, int>> source_locations;
 

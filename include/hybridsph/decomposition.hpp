@@ -45,4 +45,14 @@ template <int D>
 Decomposition slab_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
                                  const std::vector<Vec<D>>& local_positions, int axis);
 
+/// METIS k-way partition of the cell graph: one vertex per cell, weighted by its global
+/// particle count (summed over ranks, so every rank holds the same graph), edges to the 3^D - 1
+/// cells around it (across periodic faces too), weighted by the particles on both ends (a cut
+/// through full cells costs ghosts, a cut through empty ones costs nothing). Rank 0 calls METIS
+/// with a fixed seed and broadcasts the map, so every rank holds the same one and the same
+/// input gives the same partition on every run. Collective over `comm`.
+template <int D>
+Decomposition metis_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
+                                  const std::vector<Vec<D>>& local_positions);
+
 }  // namespace hybridsph

@@ -1,7 +1,9 @@
 // "Rank count changes speed, never results": the same case run on all ranks of the test's
 // communicator and on rank 0 alone gives bitwise identical particle positions after 200 steps
 // (walled dam break; fully periodic shear flow, which exercises periodic images across ranks;
-// DFSPH's iterative solvers).
+// PCISPH's and DFSPH's iterative solvers), with both decompositions: slabs and a METIS partition
+// of the cell graph (the all-rank run is made once with each, the 1-rank run is the reference).
+// tests/CMakeLists.txt runs this binary on 1, 2, 3, 4 and 8 ranks.
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
@@ -13,6 +15,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace hybridsph {
 namespace {
@@ -24,33 +27,41 @@ using testing::shared_temp_dir;
 void expect_same_positions(const std::string& yaml, const std::string& tag) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  const Case c = parse_case_text(yaml, tag + ".yaml");
   const auto dir = shared_temp_dir(tag);
   RunOptions options;
   options.progress = false;
-  options.output_dir = dir / "all";
-  ASSERT_EQ(run_case(MPI_COMM_WORLD, c, options), 0);
+  const std::vector<std::string> kinds{"slabs", "metis"};
+  for (const auto& kind : kinds) {
+    const Case c = parse_case_text(yaml, tag + ".yaml", {"decomposition.type=" + kind});
+    options.output_dir = dir / kind;
+    ASSERT_EQ(run_case(MPI_COMM_WORLD, c, options), 0) << kind;
+  }
   if (rank == 0) {
+    const Case c = parse_case_text(yaml, tag + ".yaml");
     options.output_dir = dir / "one";
     ASSERT_EQ(run_case(MPI_COMM_SELF, c, options), 0);
-    for (const std::string group : {"fluid"}) {
-      const auto all = read_snapshot(dir / "all" / "snapshot_00001.h5", group);
-      const auto one = read_snapshot(dir / "one" / "snapshot_00001.h5", group);
+    const auto one = read_snapshot(dir / "one" / "snapshot_00001.h5", "fluid");
+    ASSERT_EQ(one.step, 200);
+    const auto& xo = one.field("position");
+    const auto& vo = one.field("velocity");
+    double moved = 0.0;
+    for (double v : vo) moved = std::max(moved, std::abs(v));
+    EXPECT_GT(moved, 0.0) << "the case must actually move";
+    for (const auto& kind : kinds) {
+      SCOPED_TRACE("decomposition " + kind);
+      const auto all = read_snapshot(dir / kind / "snapshot_00001.h5", "fluid");
       ASSERT_EQ(all.step, 200);
-      ASSERT_EQ(one.step, 200);
       ASSERT_EQ(all.count, one.count);
       const auto& xa = all.field("position");
-      const auto& xo = one.field("position");
       ASSERT_EQ(xa.size(), xo.size());
       std::size_t differ = 0;
       for (std::size_t k = 0; k < xa.size(); ++k) differ += xa[k] != xo[k];
       EXPECT_EQ(differ, 0u) << "positions differ bitwise between rank counts";
       const auto& va = all.field("velocity");
-      const auto& vo = one.field("velocity");
-      double moved = 0.0;
-      for (std::size_t k = 0; k < va.size(); ++k) moved = std::max(moved, std::abs(vo[k]));
-      EXPECT_GT(moved, 0.0) << "the case must actually move";
-      for (std::size_t k = 0; k < va.size(); ++k) ASSERT_EQ(va[k], vo[k]);
+      ASSERT_EQ(va.size(), vo.size());
+      differ = 0;
+      for (std::size_t k = 0; k < va.size(); ++k) differ += va[k] != vo[k];
+      EXPECT_EQ(differ, 0u) << "velocities differ bitwise between rank counts";
     }
     std::filesystem::remove_all(dir);
   }
@@ -91,6 +102,24 @@ output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
 )",
                         "hybrid_dam");
+}
+
+// PCISPH: the predictor-corrector loop iterates to a global density error (reduced over ranks).
+TEST(RankIndependenceTest, PcisphDamBreakBitwise) {
+  expect_same_positions(R"(
+dimension: 2
+domain: {lo: [0, 0], hi: [1.2, 0.6]}
+resolution: {dx: 0.02}
+kernel: {type: cubic, support: 2.0}
+fluid: [{box: {lo: [0, 0], hi: [0.3, 0.4]}}]
+walls: {sides: [x-, x+, y-], layers: 2}
+material: {rho0: 1000}
+method: {type: pcisph}
+time: {end: 10, cfl: 0.25, max_steps: 200}
+output: {interval: 100, fields: [velocity, density, pressure]}
+effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
+)",
+                        "pcisph_dam");
 }
 
 // DFSPH: both solvers iterate to global error targets (exact integer reductions), with warm
