@@ -40,20 +40,16 @@ foreach(src ${MPI_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set(rank_counts 1 2 3)
   # Rank independence (every method, slabs and METIS) also on 4 and 8 ranks, oversubscribed on
-  # a small machine; the 8-rank run is slow there (label slow).
+  # a small machine (np8: 18 s on the 2-core machine, so it stays in the default set).
   if(name STREQUAL "test_rank_independence")
     list(APPEND rank_counts 4 8)
   endif()
   foreach(np ${rank_counts})
-    set(labels mpi)
-    if(np GREATER 4)
-      set(labels "mpi;slow")
-    endif()
     add_test(NAME ${name}_np${np}
              COMMAND ${HYBRIDSPH_MPIEXEC} -n ${np} $<TARGET_FILE:${name}>)
-    set_tests_properties(${name}_np${np} PROPERTIES LABELS "${labels}" ENVIRONMENT
+    set_tests_properties(${name}_np${np} PROPERTIES LABELS mpi ENVIRONMENT
                                                    "${HYBRIDSPH_MPI_ENV}" PROCESSORS ${np}
-                                                   TIMEOUT 900)
+                                                   TIMEOUT 600)
   endforeach()
 endforeach()
 

@@ -771,6 +771,23 @@ TEST(MethodRegistry, EachRoomIsFoundByItsNameAndReadsItsOwnParameters) {
   EXPECT_EQ(find_method("sph"), nullptr);
 }
 
+// --- decomposition ---------------------------------------------------------------------------
+
+TEST(CaseParse, DecompositionDefaultsToSlabsAndReadsMetis) {
+  EXPECT_EQ(parse_case_text(kMinimal, "m.yaml").decomposition.type, DecompositionSpec::Type::Slabs);
+  const Case c =
+      parse_case_text(kMinimal + "decomposition: {type: metis, imbalance: 1.2}\n", "m.yaml");
+  EXPECT_EQ(c.decomposition.type, DecompositionSpec::Type::Metis);
+  EXPECT_DOUBLE_EQ(c.decomposition.imbalance, 1.2);
+}
+
+TEST(CaseErrors, DecompositionTypeAndBound) {
+  std::string yaml = kMinimal + "decomposition: {type: parmetis}\n";
+  expect_error(yaml, "decomposition.type", line_of(yaml, "decomposition:"), "metis");
+  yaml = kMinimal + "decomposition: {imbalance: 0.9}\n";
+  expect_error(yaml, "decomposition.imbalance", line_of(yaml, "decomposition:"), "> 1");
+}
+
 }  // namespace
 }  // namespace hybridsph
 
