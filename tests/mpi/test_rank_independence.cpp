@@ -179,10 +179,12 @@ effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
                         "hybrid_projection_dam");
 }
 
+// The tank is 1.0 m long so that its cells (support + Verlet skin, 0.106 m) give the slabs one
+// layer per rank at 8 ranks.
 TEST(RankIndependenceTest, DamBreak3DBitwise) {
   expect_same_positions(R"(
 dimension: 3
-domain: {lo: [0, 0, 0], hi: [0.8, 0.2, 0.4]}
+domain: {lo: [0, 0, 0], hi: [1.0, 0.2, 0.4]}
 resolution: {dx: 0.04}
 kernel: {type: wendland_c2, support: 2.2}
 fluid: [{box: {lo: [0, 0, 0], hi: [0.2, 0.2, 0.32]}}]
