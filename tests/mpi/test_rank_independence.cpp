@@ -2,7 +2,8 @@
 // communicator and on rank 0 alone gives bitwise identical particle positions after 200 steps
 // (walled dam break; fully periodic shear flow, which exercises periodic images across ranks;
 // PCISPH's and DFSPH's iterative solvers), with both decompositions: slabs and a METIS partition
-// of the cell graph (the all-rank run is made once with each, the 1-rank run is the reference).
+// of the cell graph, and METIS re-partitioned mid-run (the all-rank run is made once with each,
+// the 1-rank run is the reference).
 // tests/CMakeLists.txt runs this binary on 1, 2, 3, 4 and 8 ranks.
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
@@ -24,17 +25,31 @@ using testing::json_number;
 using testing::read_text;
 using testing::shared_temp_dir;
 
-void expect_same_positions(const std::string& yaml, const std::string& tag) {
+/// `repartitions`: whether the eager METIS run must have re-partitioned (the balance is checked
+/// at the first neighbour-list rebuild from step 100 on; a run whose Verlet lists never need a
+/// rebuild after step 0 never checks).
+void expect_same_positions(const std::string& yaml, const std::string& tag,
+                           bool repartitions = true) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const auto dir = shared_temp_dir(tag);
   RunOptions options;
   options.progress = false;
-  const std::vector<std::string> kinds{"slabs", "metis"};
+  // "metis_eager": METIS re-partitioned at the first balance check (imbalance bound just above
+  // 1), so that the re-partition and the migration it causes are part of the comparison.
+  const std::vector<std::string> kinds{"slabs", "metis", "metis_eager"};
   for (const auto& kind : kinds) {
-    const Case c = parse_case_text(yaml, tag + ".yaml", {"decomposition.type=" + kind});
+    std::vector<std::string> set{"decomposition.type=" + kind.substr(0, kind.find('_'))};
+    if (kind == "metis_eager") set.push_back("decomposition.imbalance=1.000001");
+    const Case c = parse_case_text(yaml, tag + ".yaml", set);
     options.output_dir = dir / kind;
     ASSERT_EQ(run_case(MPI_COMM_WORLD, c, options), 0) << kind;
+  }
+  int nranks = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &nranks);
+  if (rank == 0 && nranks > 1 && repartitions) {
+    const std::string summary = read_text(dir / "metis_eager" / "summary.json");
+    EXPECT_NE(summary.find("re-cut"), std::string::npos) << "METIS never re-partitioned";
   }
   if (rank == 0) {
     const Case c = parse_case_text(yaml, tag + ".yaml");
@@ -101,7 +116,10 @@ time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
 )",
-                        "hybrid_dam");
+                        "hybrid_dam",
+                        // the clamped column barely moves: its lists are built once in 200
+                        // steps (summary.json counters.neighbour_rebuild total 1)
+                        false);
 }
 
 // PCISPH: the predictor-corrector loop iterates to a global density error (reduced over ranks).
