@@ -98,7 +98,11 @@ class Simulation {
       throw c.error("method.c0",
                     "no speed of sound can be derived (no gravity, no initial velocity)",
                     "method.c0 > 0 or time.dt");
-    watch_margin_ = resolved_.support + (c.walls.any() ? c.walls.layers * c.dx : 0.0);
+    // A splash may rise out of an open tank: only a particle beyond the walls plus a support
+    // radius plus a quarter of the domain's extent on that axis has escaped.
+    for (int k = 0; k < D; ++k)
+      watch_margin_[k] = resolved_.support + (c.walls.any() ? c.walls.layers * c.dx : 0.0) +
+                         0.25 * (c.domain.hi[k] - c.domain.lo[k]);
     if (rank_ == 0)
       for (const auto& w : resolved_warnings(c, resolved_)) std::fprintf(stderr, "%s\n", w.c_str());
     phases_ = build_phases<D>(c, resolved_);
@@ -321,7 +325,8 @@ class Simulation {
 
   /// 0 for a healthy local fluid particle, else its watchdog key: a non-finite position,
   /// velocity or acceleration; outside the domain by more than the wall thickness plus one
-  /// support radius on a non-periodic axis; faster than speed_limit().
+  /// support radius plus a quarter of the domain (watch_margin_), on a non-periodic axis; faster
+  /// than speed_limit().
   double watchdog_key(std::size_t i) const {
     if (particles_.kind[i] != Kind::Fluid) return 0.0;
     const Vec<D>& x = particles_.x[i];
@@ -329,9 +334,9 @@ class Simulation {
     if (!x.allFinite() || !particles_.v[i].allFinite() || !particles_.a[i].allFinite()) {
       code = kNonFinite;
     } else {
-      const double margin = watch_margin_;
       for (int k = 0; k < D; ++k)
-        if (!case_.periodic[k] && (x[k] < grid_.lo()[k] - margin || x[k] > grid_.hi()[k] + margin))
+        if (!case_.periodic[k] &&
+            (x[k] < grid_.lo()[k] - watch_margin_[k] || x[k] > grid_.hi()[k] + watch_margin_[k]))
           code = kOutside;
       const double v_limit = speed_limit();
       if (code == 0 && v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
@@ -656,9 +661,8 @@ class Simulation {
   Timers timers_;
   std::vector<SnapshotInfo> snapshots_;
   LoopState state_;
-  std::string status_ = "completed", status_reason_;
-  double watch_margin_ = 0.0;  ///< watchdog: how far outside the domain a particle may go  ///<
-                               ///< "diverged": the watchdog stopped it
+  std::string status_ = "completed", status_reason_;  ///< "diverged": the watchdog stopped it
+  Vec<D> watch_margin_ = Vec<D>::Zero();  ///< watchdog: how far outside the domain, per axis
   StepCounters counters_;
   double pairs_ = 0.0;
   // Neighbour search (issue 8).
