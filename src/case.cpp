@@ -355,8 +355,10 @@ Case read_case(const YAML::Node& root, Reader& reader) {
           x->integer(0, std::numeric_limits<std::int64_t>::max(), "an integer >= 0 (0: unlimited)");
   }
   if (auto o = m.get("output")) {
-    Map om(*o, Names{"interval", "fields"});
+    Map om(*o, Names{"interval", "fields", "checkpoint_interval"});
     if (auto x = om.get("interval")) c.output.interval = x->number(at_least(0));
+    if (auto x = om.get("checkpoint_interval"))
+      c.output.checkpoint_interval = x->number(at_least(0));
     if (auto f = om.get("fields")) {
       const Names known = output_field_names();  // the snapshot table (io/fields.hpp)
       std::string expected = "a list of fields among " + join(known);

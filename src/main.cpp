@@ -1,4 +1,5 @@
 // hybridsph CASE.yaml [--output DIR] [--set key.path=value ...] [--validate] [--version] [--help]
+// hybridsph --restart DIR/checkpoint_NNNNN.h5
 #include "hybridsph/case.hpp"
 #include "hybridsph/io/snapshot.hpp"
 #include "hybridsph/scene.hpp"
@@ -20,6 +21,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: hybridsph CASE.yaml [--output DIR] [--set key.path=value ...] [--validate]\n"
     "                 [--version] [--help]\n"
+    "       hybridsph --restart DIR/checkpoint_NNNNN.h5 [--checkpoint-every-wall SECONDS]\n"
     "\n"
     "Runs an SPH simulation described by a case file (see docs/case-file.md).\n"
     "  --output DIR        where snapshots, series.xmf and summary.json go (default out/NAME)\n"
@@ -29,20 +31,29 @@ constexpr const char* kUsage =
     "  --overwrite         replaces an earlier run's output in DIR (refused without it)\n"
     "  --max-memory GB     refuses a scene estimated above GB per rank (default: the node's\n"
     "                      memory shared by its ranks)\n"
+    "  --checkpoint-every-wall SECONDS\n"
+    "                      writes DIR/checkpoint_NNNNN.h5 every SECONDS of wall time (the\n"
+    "                      case's output.checkpoint_interval: every so much simulated time;\n"
+    "                      SIGTERM or SIGUSR1: one at the end of the step, then exit 4)\n"
+    "  --restart FILE      continues the run of a checkpoint, on any number of ranks, in its\n"
+    "                      folder (the case is the checkpoint's: no case file, --set or\n"
+    "                      --output); the result is bitwise the uninterrupted run's\n"
     "  --quiet             no progress lines\n"
     "  --skin FRACTION     Verlet skin of the neighbour lists, in units of the support radius\n"
     "                      (default 0.2; 0 rebuilds them every step)\n"
     "  --version           prints the version\n"
     "  --help              prints this text\n"
     "Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
-    "folder, 3 the run diverged (the watchdog stopped it; summary.json says why).\n";
+    "folder, 3 the run diverged (the watchdog stopped it; summary.json says why), 4 stopped\n"
+    "by SIGTERM or SIGUSR1 after writing a checkpoint (hybridsph --restart continues it).\n";
 
 struct Args {
-  std::string case_file, output;
+  std::string case_file, output, restart;
   std::vector<std::string> overrides;
   bool validate = false, version = false, help = false, quiet = false, overwrite = false;
-  double max_memory_gb = 0.0;  ///< 0: the default bound
-  double skin = -1.0;          ///< < 0: the default
+  double max_memory_gb = 0.0;          ///< 0: the default bound
+  double skin = -1.0;                  ///< < 0: the default
+  double checkpoint_every_wall = 0.0;  ///< seconds; 0: none
 };
 
 // CLI11 reads "-ofoo" as "-o foo" and "--set=" as a --set without its value, where this
@@ -51,7 +62,8 @@ struct Args {
 constexpr char kMark = '\x1f';
 
 /// The options that take a value.
-const std::vector<std::string> kValueOptions{"--output", "--set", "--max-memory", "--skin"};
+const std::vector<std::string> kValueOptions{"--output", "--set",     "--max-memory",
+                                             "--skin",   "--restart", "--checkpoint-every-wall"};
 
 std::vector<std::string> marked_words(int argc, char** argv) {
   std::vector<std::string> words;
@@ -116,6 +128,10 @@ Args parse_args(int argc, char** argv) {
   std::string max_memory, skin;
   app.add_option("--skin", skin)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--max-memory", max_memory)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::string every_wall;
+  app.add_option("--checkpoint-every-wall", every_wall)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--restart", a.restart)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_flag("--quiet", a.quiet)->disable_flag_override();
   app.add_flag("--version", a.version)->disable_flag_override();
   app.add_flag("-h,--help", a.help)->disable_flag_override();
@@ -132,6 +148,7 @@ Args parse_args(int argc, char** argv) {
     throw std::invalid_argument(error);
   max_memory = unmarked(max_memory);
   skin = unmarked(skin);
+  every_wall = unmarked(every_wall);
   if (app.count("--max-memory") > 0) {
     char* end = nullptr;
     a.max_memory_gb = std::strtod(max_memory.c_str(), &end);
@@ -145,12 +162,29 @@ Args parse_args(int argc, char** argv) {
     if (end == skin.c_str() || *end != 0 || !(a.skin >= 0.0 && a.skin <= 1.0))
       throw std::invalid_argument(fmt::format("--skin needs a number in [0, 1], got '{}'", skin));
   }
+  if (!every_wall.empty()) {
+    char* end = nullptr;
+    a.checkpoint_every_wall = std::strtod(every_wall.c_str(), &end);
+    if (end == every_wall.c_str() || *end != 0 || !(a.checkpoint_every_wall > 0) ||
+        a.checkpoint_every_wall > 1e9)
+      throw std::invalid_argument(fmt::format(
+          "--checkpoint-every-wall '{}': expected a number of seconds > 0", every_wall));
+  }
   a.output = unmarked(a.output);
+  a.restart = unmarked(a.restart);
   for (auto& o : a.overrides) o = unmarked(o);
   for (const auto& o : a.overrides)
     if (o.find('=') == std::string::npos)
       throw std::invalid_argument(fmt::format("--set '{}': expected key.path=value", o));
-  if (!a.help && !a.version && a.case_file.empty())
+  if (!a.restart.empty()) {
+    if (!a.case_file.empty())
+      throw std::invalid_argument("--restart takes the case from the checkpoint: no case file");
+    if (!a.overrides.empty() || !a.output.empty() || a.overwrite)
+      throw std::invalid_argument(
+          "--restart continues the checkpoint's case in its folder: no --set, --output or "
+          "--overwrite");
+  }
+  if (!a.help && !a.version && a.case_file.empty() && a.restart.empty())
     throw std::invalid_argument("no case file given");
   return a;
 }
@@ -191,7 +225,10 @@ int main(int argc, char** argv) {
     } else {
       // Every rank reads and checks the case: they reach the same verdict, and rank 0 alone
       // speaks. Nothing is written before the case is known to be good.
-      const hybridsph::Case c = hybridsph::parse_case(args.case_file, args.overrides);
+      std::vector<std::string> overrides = args.overrides;
+      const hybridsph::Case c = args.restart.empty()
+                                    ? hybridsph::parse_case(args.case_file, args.overrides)
+                                    : hybridsph::restart_case(args.restart, &overrides);
       if (rank == 0)
         for (const auto& w : c.warnings) fmt::print(stderr, "{}\n", w);
       if (args.validate) {
@@ -205,6 +242,13 @@ int main(int argc, char** argv) {
       } else {
         hybridsph::RunOptions options;
         options.output_dir = args.output.empty() ? "out/" + c.name : args.output;
+        options.case_overrides = overrides;
+        options.checkpoint_every_wall = args.checkpoint_every_wall;
+        if (!args.restart.empty()) {  // it continues in the checkpoint's folder
+          options.restart = args.restart;
+          options.output_dir = options.restart.parent_path();
+          if (options.output_dir.empty()) options.output_dir = ".";
+        }
         options.progress = !args.quiet;
         options.overwrite = args.overwrite;
         options.max_memory_per_rank = args.max_memory_gb * 1e9;

@@ -3,6 +3,7 @@
 #include "hybridsph/decomposition.hpp"
 #include "hybridsph/grid.hpp"
 #include "hybridsph/halo.hpp"
+#include "hybridsph/io/checkpoint.hpp"
 #include "hybridsph/io/fields.hpp"
 #include "hybridsph/io/run_attributes.hpp"
 #include "hybridsph/kernel.hpp"
@@ -13,12 +14,18 @@
 #include "hybridsph/timers.hpp"
 #include "methods/registry.hpp"
 
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string_view>
 
 #include <unistd.h>
@@ -27,18 +34,68 @@ namespace hybridsph {
 
 namespace {
 
+// ---------------------------------------------------------------------------------------------
+// Checkpoint requests: SIGTERM and SIGUSR1 (what batch schedulers send before the time limit)
+// only set this flag; the ranks agree on it in diagnose()'s reduction, every step.
+// ---------------------------------------------------------------------------------------------
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal) {
+  g_stop_signal = signal;
+}
+
+/// The handlers of one run, the previous ones given back at its end.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGTERM, &action, &old_term_);
+    sigaction(SIGUSR1, &action, &old_usr1_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  ~StopSignals() {
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGUSR1, &old_usr1_, nullptr);
+    g_stop_signal = 0;
+  }
+
+ private:
+  struct sigaction old_term_ {
+  }, old_usr1_{};
+};
+
+// JSON readers of the checkpoint's loop state (nlohmann::json::exception on a wrong type).
+std::int64_t json_int(const nlohmann::json& j) {
+  return j.get<std::int64_t>();
+}
+std::string json_text(const nlohmann::json& j) {
+  return j.get<std::string>();
+}
+std::vector<std::string> json_texts(const nlohmann::json& j) {
+  return j.get<std::vector<std::string>>();
+}
+
+/// What the ranks agree on each step about checkpoints (reduced with MAX: any rank's request).
+enum CheckpointRequest : int { kNoRequest = 0, kWallClockDue = 1, kStopSignal = 2 };
+
 /// Conserved quantities and errors of the current state, reduced over ranks. `flag(i)` is the
 /// watchdog's per-particle check: a positive key for a local fluid particle in trouble (the
 /// smallest key over all ranks is returned in `worst`, 0 when none): it rides on the same
-/// reduction, so the watchdog costs no extra message on a healthy step.
+/// reduction, so the watchdog costs no extra message on a healthy step. So does `request`, this
+/// rank's CheckpointRequest on entry, the largest over all ranks on return.
 template <int D, class Flag>
 Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
-                     const PhaseList<D>& phases, Flag&& flag, double& worst) {
+                     const PhaseList<D>& phases, Flag&& flag, double& worst, int& request) {
   // [mass, momentum x3, kinetic, gravity potential, heat, phase potentials]
   std::array<double, 8> sum{};
   for (const auto& phase : phases) sum[7] += phase->potential_energy();
-  // [max density error, -(smallest watchdog key)], both reduced with MAX
-  std::array<double, 2> max_err_key{0.0, -std::numeric_limits<double>::infinity()};
+  // [max density error, -(smallest watchdog key), checkpoint request], reduced with MAX
+  std::array<double, 3> max_err_key{0.0, -std::numeric_limits<double>::infinity(),
+                                    static_cast<double>(request)};
   double& max_err = max_err_key[0];
   const Vec<D> g = c.effects.gravity ? from3<D>(*c.effects.gravity) : Vec<D>::Zero();
   for (std::size_t i = 0; i < p.n_local; ++i) {
@@ -54,8 +111,9 @@ Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
     if (const double key = flag(i); key > 0) max_err_key[1] = std::max(max_err_key[1], -key);
   }
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(MPI_IN_PLACE, max_err_key.data(), 2, MPI_DOUBLE, MPI_MAX, comm);
+  MPI_Allreduce(MPI_IN_PLACE, max_err_key.data(), 3, MPI_DOUBLE, MPI_MAX, comm);
   worst = std::isfinite(max_err_key[1]) ? -max_err_key[1] : 0.0;
+  request = static_cast<int>(max_err_key[2]);
   Diagnostics d;
   d.mass = sum[0];
   d.momentum = {sum[1], sum[2], sum[3]};
@@ -76,6 +134,8 @@ struct LoopState {
   double max_density_error = 0.0;
   std::optional<Diagnostics> first;  ///< the state at t = 0 (drifts are measured against it)
   Diagnostics last{};
+  double next_checkpoint = 0.0;  ///< simulated time of the next checkpoint (checkpoint_interval)
+  int checkpoints = 0;           ///< index of the next checkpoint file
 };
 
 template <int D>
@@ -92,6 +152,14 @@ class Simulation {
         kernel_(c.kernel.kind, resolved_.support) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &nranks_);
+    case_yaml_ = options.case_yaml;
+    case_overrides_ = options.case_overrides;
+    if (case_yaml_.empty() && options.restart.empty()) {
+      std::ifstream in(c.source);  // the case file as given (a checkpoint stores its text)
+      std::ostringstream text;
+      text << in.rdbuf();
+      case_yaml_ = text.str();
+    }
     if (resolved_.n_fluid == 0)
       throw c.error("fluid", "the scene holds no fluid particle", "at least one particle");
     if (!(resolved_.dt > 0))
@@ -111,10 +179,15 @@ class Simulation {
     const auto& out = c.output.fields;
     if (std::find(out.begin(), out.end(), "neighbours") != out.end())
       particle_fields_ |= FieldSet{Field::Neighbours};
-    set_up_domain();
+    if (options_.restart.empty())
+      set_up_domain();
+    else
+      load_checkpoint(options_.restart);
+    if (state_.next_checkpoint == 0.0) state_.next_checkpoint = c.output.checkpoint_interval;
   }
 
   int run() {
+    const StopSignals signals;  // SIGTERM, SIGUSR1: a checkpoint at the end of the step
     prepare_output_dir();
     const std::size_t t_migrate = timers_.section("migrate");
     const std::size_t t_halo = timers_.section("halo");
@@ -129,6 +202,7 @@ class Simulation {
 
     if (options_.progress) print_header();
     const double wall0 = MPI_Wtime();
+    double last_checkpoint_wall = wall0;
     double last_progress = wall0;
     LoopState& st = state_;
     const double t_end = case_.time.end;
@@ -179,7 +253,7 @@ class Simulation {
       ctx.counters.max["neighbour_rebuild"] = rebuilt_ ? 1.0 : 0.0;  // total: rebuilds
       publish_balance(ctx.counters);
       // gas: Phase::prepare once, on the first step's halo and neighbours (initial u).
-      if (st.step == 0)
+      if (st.step == 0 && options_.restart.empty())
         for (std::size_t k = 0; k < phases_.size(); ++k)
           timers_.time(t_phase[k], [&] { phases_[k]->prepare(ctx); });
       run_hook(Hook::PreForce, ctx);
@@ -188,12 +262,19 @@ class Simulation {
 
       // Diagnostics of the state the phases just evaluated (positions of this step).
       Diagnostics diag;
-      std::string diverged;  // the watchdog: a diverged state is reported, never written
+      std::string diverged;      // the watchdog: a diverged state is reported, never written
+      int request = kNoRequest;  // checkpoint requests ride on the diagnostics' reduction
       timers_.time(t_diag, [&] {
+        if (options_.signal_at_step == st.step && rank_ == 0) std::raise(SIGUSR1);
+        if (g_stop_signal != 0)
+          request = kStopSignal;
+        else if (options_.checkpoint_every_wall > 0 &&
+                 MPI_Wtime() - last_checkpoint_wall >= options_.checkpoint_every_wall)
+          request = kWallClockDue;
         double worst = 0.0;
         diag = diagnose(
             comm_, particles_, case_, phases_, [&](std::size_t i) { return watchdog_key(i); },
-            worst);
+            worst, request);
         if (!st.first) st.first = diag;
         diverged = watchdog(diag, *st.first, worst);
       });
@@ -242,6 +323,37 @@ class Simulation {
           print_progress(st.step, st.time, dt, now - wall0);
         }
       }
+
+      // Checkpoints, at the end of the step (the state the next step starts from): every
+      // output.checkpoint_interval of simulated time, every --checkpoint-every-wall seconds,
+      // and on SIGTERM / SIGUSR1, after which the run stops.
+      const bool ends =
+          st.time + eps_t >= t_end || (case_.time.max_steps > 0 && st.step >= case_.time.max_steps);
+      bool interval_due = false;
+      if (case_.output.checkpoint_interval > 0 && st.time + eps_t >= st.next_checkpoint) {
+        interval_due = true;
+        while (st.next_checkpoint <= st.time + eps_t)
+          st.next_checkpoint += case_.output.checkpoint_interval;
+      }
+      if (request == kStopSignal || (!ends && (interval_due || request == kWallClockDue))) {
+        std::filesystem::path file;
+        timers_.time(t_out, [&] { file = save_checkpoint(); });
+        last_checkpoint_wall = MPI_Wtime();
+        if (request == kStopSignal) {
+          int signal = g_stop_signal;  // the signal rank 0 saw (another rank's may differ)
+          MPI_Bcast(&signal, 1, MPI_INT, 0, comm_);
+          const char* name = signal == SIGTERM   ? "SIGTERM"
+                             : signal == SIGUSR1 ? "SIGUSR1"
+                                                 : "a signal";
+          status_ = "interrupted";
+          status_reason_ = fmt::format("{} at step {}, t = {:.6g} s: checkpoint {} written", name,
+                                       st.step, st.time, file.string());
+          if (rank_ == 0)
+            std::fprintf(stderr, "hybridsph: %s; continue with: hybridsph --restart %s\n",
+                         status_reason_.c_str(), file.string().c_str());
+          break;
+        }
+      }
     }
     const double wall = MPI_Wtime() - wall0;
     RunReport report = make_report(st.step, st.time, wall, *st.first, st.max_density_error);
@@ -249,6 +361,7 @@ class Simulation {
     report.status_reason = status_reason_;
     write_summary(comm_, options_.output_dir / "summary.json", report);
     if (rank_ == 0 && options_.progress) print_report(stdout, report);
+    if (status_ == "interrupted") return kExitInterrupted;
     return status_ == "completed" ? 0 : kExitDiverged;
   }
 
@@ -271,6 +384,7 @@ class Simulation {
   /// decides, every rank throws the same CaseError (exit status 2, nothing written).
   void prepare_output_dir() {
     namespace fs = std::filesystem;
+    if (!options_.restart.empty()) return prepare_restart_dir();
     const fs::path dir = options_.output_dir;
     char refusal[512] = {0};
     if (rank_ == 0) {
@@ -309,6 +423,323 @@ class Simulation {
                           ": the folder cannot be used: " + refusal +
                           "; expected a new or empty folder, or --overwrite for an earlier "
                           "run's folder");
+  }
+
+  // -------------------------------------------------------------------------------------------
+  // Checkpoint and restart (the file format: hybridsph/io/checkpoint.hpp). A checkpoint holds
+  // the state the next step starts from: every particle array the run allocated (positions,
+  // velocities, masses, accelerations incl. Newmark's a_prev, densities, pressures incl.
+  // DFSPH's divergence pressure, internal energy, ...), the LoopState, the step counters, the
+  // snapshot list (series.xmf continues), the phases' saved_state() and the case itself. Not
+  // held, because no result depends on them: the storage order (sort_by_cell), the neighbour
+  // lists and halos (rebuilt at the top of every step), the decomposition (re-cut from the
+  // particles on the new rank count), the timers.
+  // -------------------------------------------------------------------------------------------
+
+  /// The checkpoint's name of each particle array this run holds (mass: no Field).
+  std::vector<std::pair<std::string, std::optional<Field>>> checkpoint_columns() const {
+    std::vector<std::pair<std::string, std::optional<Field>>> columns{{"mass", std::nullopt}};
+    particles_.enabled().for_each([&](Field f) {
+      static constexpr std::array<const char*, static_cast<std::size_t>(Field::Count)> names{
+          "position",     "velocity",    "density",      "pressure",
+          "energy",       "energy_rate", "acceleration", "acceleration_prev",
+          "displacement", "clamped",     "neighbours",   "div_pressure"};
+      columns.emplace_back(names[static_cast<std::size_t>(f)], f);
+    });
+    return columns;
+  }
+
+  static std::string exact(double x) { return fmt::format("{:a}", x); }  // hexadecimal: exact
+  static double exact(const nlohmann::json& j) {
+    return std::strtod(json_text(j).c_str(), nullptr);
+  }
+  static nlohmann::json to_json(const Diagnostics& d) {
+    return {{"mass", exact(d.mass)},
+            {"momentum", {exact(d.momentum[0]), exact(d.momentum[1]), exact(d.momentum[2])}},
+            {"kinetic", exact(d.kinetic)},
+            {"gravity", exact(d.gravity)},
+            {"potential", exact(d.potential)},
+            {"heat", exact(d.heat)},
+            {"max_density_error", exact(d.max_density_error)}};
+  }
+  static Diagnostics diagnostics_of(const nlohmann::json& j) {
+    Diagnostics d;
+    d.mass = exact(j.at("mass"));
+    for (int k = 0; k < 3; ++k) d.momentum[k] = exact(j.at("momentum").at(k));
+    d.kinetic = exact(j.at("kinetic"));
+    d.gravity = exact(j.at("gravity"));
+    d.potential = exact(j.at("potential"));
+    d.heat = exact(j.at("heat"));
+    d.max_density_error = exact(j.at("max_density_error"));
+    return d;
+  }
+
+  /// Writes DIR/checkpoint_NNNNN.h5 of the state at the top of the next step (collective) and
+  /// removes the one before the previous (two are kept). Returns its path.
+  std::filesystem::path save_checkpoint() {
+    LoopState& st = state_;
+    const int index = st.checkpoints++;
+    nlohmann::json state;
+    state["time"] = exact(st.time);
+    state["step"] = st.step;
+    state["next_output"] = exact(st.next_output);
+    state["next_checkpoint"] = exact(st.next_checkpoint);
+    state["checkpoints"] = st.checkpoints;
+    state["max_density_error"] = exact(st.max_density_error);
+    state["first"] = st.first ? to_json(*st.first) : nlohmann::json();
+    state["last"] = to_json(st.last);
+    state["rebalances"] = rebalances_;
+    state["skin"] = exact(skin_);
+    nlohmann::json& counters = state["counters"] = nlohmann::json::object();
+    for (const auto& [name, series] : counters_.series())
+      counters[name] = {
+          {"total", exact(series.total)}, {"max", exact(series.max)}, {"steps", series.steps}};
+    nlohmann::json& snapshots = state["snapshots"] = nlohmann::json::array();
+    for (const auto& info : snapshots_)
+      snapshots.push_back({{"index", info.index}, {"time", exact(info.time)}, {"step", info.step}});
+    nlohmann::json& phases = state["phases"] = nlohmann::json::array();
+    for (const auto& phase : phases_) {
+      nlohmann::json values = nlohmann::json::object();
+      for (const auto& [key, value] : phase->saved_state()) values[key] = exact(value);
+      phases.push_back({{"name", phase->name()}, {"state", values}});
+    }
+
+    std::vector<SnapshotGroup> groups;
+    groups.push_back({"fluid", resolved_.n_fluid, {}, {}});
+    if (case_.walls.any()) groups.push_back({"wall", resolved_.n_wall, {}, {}});
+    const auto columns = checkpoint_columns();
+    for (auto& g : groups) {
+      const Kind kind = g.name == "fluid" ? Kind::Fluid : Kind::Wall;
+      for (const auto& [name, field] : columns)
+        g.fields.push_back({name, field && is_vector_field(*field) ? 3 : 1, {}});
+      if (skin_ > 0) g.fields.push_back({"position_at_build", 3, {}});
+      for (std::size_t i = 0; i < particles_.n_local; ++i) {
+        if (particles_.kind[i] != kind) continue;
+        g.id.push_back(particles_.id[i]);
+        for (std::size_t c = 0; c < columns.size(); ++c) {
+          auto& out = g.fields[c].data;
+          const auto& field = columns[c].second;
+          if (!field) {
+            out.push_back(particles_.m[i]);
+          } else if (is_vector_field(*field)) {
+            const Vec<D>& value = particles_.vec(*field)[i];
+            for (int k = 0; k < 3; ++k) out.push_back(k < D ? value[k] : 0.0);
+          } else {
+            out.push_back(particles_.scalar(*field)[i]);
+          }
+        }
+        if (skin_ > 0) {  // the Verlet lists' build positions (aligned with the locals)
+          const Vec<D>& xb = neighbours_.build_positions()[i];
+          for (int k = 0; k < 3; ++k) g.fields.back().data.push_back(k < D ? xb[k] : 0.0);
+        }
+      }
+    }
+    SnapshotInfo info{index, st.time, st.step, D, run_attributes(case_, resolved_)};
+    info.attributes.push_back({"checkpoint.version", kCheckpointVersion});
+    info.attributes.push_back({"checkpoint.ranks", static_cast<std::int64_t>(nranks_)});
+    info.attributes.push_back({"checkpoint.case_yaml", case_yaml_});
+    info.attributes.push_back({"checkpoint.case_source", case_.source});
+    info.attributes.push_back(
+        {"checkpoint.case_overrides", nlohmann::json(case_overrides_).dump()});
+    info.attributes.push_back({"checkpoint.state", state.dump()});
+    const std::filesystem::path file = write_checkpoint(comm_, options_.output_dir, info, groups);
+    if (rank_ == 0 && index >= 2) {
+      std::error_code ec;
+      std::filesystem::remove(checkpoint_path(options_.output_dir, index - 2), ec);
+    }
+    return file;
+  }
+
+  /// Sets the run up from a checkpoint (collective): the domain, this rank's block of the
+  /// checkpoint's particles (the first migrate() sends each to its owner on this rank count),
+  /// and every piece of loop and phase state save_checkpoint() wrote. Errors: CaseError
+  /// ("--restart"), alike on every rank.
+  void load_checkpoint(const std::filesystem::path& file) {
+    const CheckpointData data = read_checkpoint(comm_, file);
+    auto refuse = [&](const std::string& why) {
+      return CaseError("--restart", 0, "error: --restart " + file.string() + ": " + why);
+    };
+    auto text = [&](const char* key) {
+      const auto it = data.attributes.find(key);
+      if (it == data.attributes.end() || !std::holds_alternative<std::string>(it->second))
+        throw refuse(fmt::format("the checkpoint lacks its attribute {}", key));
+      return std::get<std::string>(it->second);
+    };
+    const auto dim = data.attributes.find("dimension");
+    if (dim == data.attributes.end() || dim->second != SnapshotAttribute::Value(std::int64_t{D}))
+      throw refuse(fmt::format("the checkpoint is not of a {}D run", D));
+    case_yaml_ = text("checkpoint.case_yaml");
+    LoopState& st = state_;
+    try {
+      case_overrides_ = json_texts(nlohmann::json::parse(text("checkpoint.case_overrides")));
+      const nlohmann::json state = nlohmann::json::parse(text("checkpoint.state"));
+      st.time = exact(state.at("time"));
+      st.step = json_int(state.at("step"));
+      restart_step_ = st.step;
+      st.next_output = exact(state.at("next_output"));
+      st.next_checkpoint = exact(state.at("next_checkpoint"));
+      st.checkpoints = static_cast<int>(json_int(state.at("checkpoints")));
+      st.max_density_error = exact(state.at("max_density_error"));
+      if (!state.at("first").is_null()) st.first = diagnostics_of(state.at("first"));
+      st.last = diagnostics_of(state.at("last"));
+      rebalances_ = static_cast<int>(json_int(state.at("rebalances")));
+      // The lists' reuse schedule depends on the skin: the interrupted run's, not --skin.
+      skin_ = exact(state.at("skin"));
+      std::map<std::string, StepCounters::Series> series;
+      for (const auto& [name, value] : state.at("counters").items())
+        series[name] = StepCounters::Series{exact(value.at("total")), exact(value.at("max")),
+                                            json_int(value.at("steps"))};
+      counters_.restore(std::move(series));
+      for (const auto& entry : state.at("snapshots"))
+        snapshots_.push_back({static_cast<int>(json_int(entry.at("index"))),
+                              exact(entry.at("time")), json_int(entry.at("step")), D,
+                              run_attributes(case_, resolved_)});
+      const auto& phases = state.at("phases");
+      if (phases.size() != phases_.size())
+        throw refuse("its phases differ from the case's (another build or case)");
+      for (std::size_t k = 0; k < phases_.size(); ++k) {
+        if (json_text(phases[k].at("name")) != phases_[k]->name())
+          throw refuse("its phases differ from the case's (another build or case)");
+        std::map<std::string, double> values;
+        for (const auto& [key, value] : phases[k].at("state").items()) values[key] = exact(value);
+        phases_[k]->restore_state(values);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw refuse(fmt::format("its loop state cannot be read ({})", e.what()));
+    }
+
+    for (const auto& phase : phases_) {
+      wall_lists_ = wall_lists_ || phase->wall_neighbours();
+      cache_w_ = cache_w_ || phase->cached_w();
+      cache_g_ = cache_g_ || phase->cached_g();
+    }
+    grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
+                        resolved_.support + skin_, case_.periodic);
+    particles_.enable(particle_fields_);
+    const auto columns = checkpoint_columns();
+    std::vector<Vec<D>> at_build;  // the positions of the last list build (skin > 0)
+    for (const auto& g : data.groups) {
+      const Kind kind = g.name == "fluid" ? Kind::Fluid : Kind::Wall;
+      const std::int64_t expected = kind == Kind::Fluid ? resolved_.n_fluid : resolved_.n_wall;
+      if (g.global_count != expected)
+        throw refuse(
+            fmt::format("it holds {} {} particles, the case {}", g.global_count, g.name, expected));
+      const std::vector<double>* build = g.field("position_at_build");
+      if (skin_ > 0 && build == nullptr)
+        throw refuse(fmt::format("it lacks the {} array position_at_build", g.name));
+      if (g.names.size() != columns.size() + (skin_ > 0 ? 1 : 0))
+        throw refuse(fmt::format("its {} arrays differ from what the case's phases hold", g.name));
+      std::vector<const std::vector<double>*> source;
+      for (const auto& [name, field] : columns) {
+        source.push_back(g.field(name));
+        if (source.back() == nullptr)
+          throw refuse(fmt::format("it lacks the {} array {}", g.name, name));
+      }
+      for (std::size_t row = 0; row < g.id.size(); ++row) {
+        const std::size_t i =
+            particles_.push_back(Vec<D>::Zero(), Vec<D>::Zero(), 0.0, g.id[row], kind);
+        for (std::size_t c = 0; c < columns.size(); ++c) {
+          const auto& field = columns[c].second;
+          if (!field) {
+            particles_.m[i] = (*source[c])[row];
+          } else if (is_vector_field(*field)) {
+            for (int k = 0; k < D; ++k) particles_.vec(*field)[i][k] = (*source[c])[3 * row + k];
+          } else {
+            particles_.scalar(*field)[i] = (*source[c])[row];
+          }
+        }
+        if (skin_ > 0) {
+          at_build.emplace_back();
+          for (int k = 0; k < D; ++k) at_build.back()[k] = (*build)[3 * row + k];
+        }
+      }
+    }
+    particles_.n_local = particles_.size();
+    if (skin_ <= 0) {  // lists rebuilt every step: the first migrate() sends each to its owner
+      decomposition_ = slab_decomposition<D>(comm_, grid_, particles_.x, longest_axis(grid_));
+      halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
+      return;
+    }
+    // Verlet lists: the first step rebuilds them from the positions of the interrupted run's
+    // last build (prepare_neighbours()), as that run did. Each particle goes to the owner of
+    // its build position now, with that position.
+    decomposition_ = slab_decomposition<D>(comm_, grid_, at_build, longest_axis(grid_));
+    halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
+    const FieldSet fields = particles_.enabled();
+    std::vector<std::vector<double>> send(static_cast<std::size_t>(nranks_));
+    for (std::size_t i = 0; i < particles_.n_local; ++i) {
+      Vec<D> xb = at_build[i];
+      grid_.wrap(xb);  // a no-op: the build position was wrapped by that build's migrate()
+      auto& out = send[static_cast<std::size_t>(decomposition_.owner(grid_.owning_cell(xb)))];
+      particles_.pack(i, fields, Vec<D>::Zero(), out);
+      for (int k = 0; k < D; ++k) out.push_back(at_build[i][k]);
+    }
+    std::vector<int> counts(static_cast<std::size_t>(nranks_)), recv_counts(counts.size());
+    std::vector<int> displs(counts.size()), recv_displs(counts.size());
+    std::vector<double> flat;
+    for (int r = 0; r < nranks_; ++r) {
+      displs[r] = static_cast<int>(flat.size());
+      counts[r] = static_cast<int>(send[r].size());
+      flat.insert(flat.end(), send[r].begin(), send[r].end());
+    }
+    MPI_Alltoall(counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm_);
+    int total = 0;
+    for (int r = 0; r < nranks_; ++r) {
+      recv_displs[r] = total;
+      total += recv_counts[r];
+    }
+    std::vector<double> recv(static_cast<std::size_t>(total));
+    MPI_Alltoallv(flat.data(), counts.data(), displs.data(), MPI_DOUBLE, recv.data(),
+                  recv_counts.data(), recv_displs.data(), MPI_DOUBLE, comm_);
+    const std::size_t record = Particles<D>::record_size(fields) + D;
+    const std::size_t n = recv.size() / record;
+    particles_.n_local = 0;
+    particles_.resize(0);
+    particles_.resize(n);
+    particles_.n_local = n;
+    restart_build_.assign(n, Vec<D>::Zero());
+    const double* in = recv.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      in = particles_.unpack(i, fields, in);
+      for (int k = 0; k < D; ++k) restart_build_[i][k] = *in++;
+    }
+  }
+
+  /// A restart continues in its checkpoint's folder, which a run must own (kRunMarker): the
+  /// files the interrupted run wrote after the checkpoint (later snapshots and checkpoints,
+  /// summary.json, .tmp files) are removed first. Collective, like prepare_output_dir().
+  void prepare_restart_dir() {
+    namespace fs = std::filesystem;
+    const fs::path dir = options_.output_dir;
+    char refusal[512] = {0};
+    if (rank_ == 0) {
+      std::error_code ec;
+      if (!fs::exists(dir / kRunMarker, ec)) {
+        std::snprintf(refusal, sizeof refusal, "%s",
+                      ("error: --restart: " + dir.string() +
+                       " is not a hybridsph run's output folder (no " + kRunMarker + ")")
+                          .c_str());
+      } else {
+        auto index_after = [](const std::string& name, const std::string& prefix) {
+          if (name.rfind(prefix, 0) != 0 || name.size() < prefix.size() + 5) return -1;
+          const std::string digits = name.substr(prefix.size(), 5);
+          if (!std::all_of(digits.begin(), digits.end(),
+                           [](char ch) { return ch >= '0' && ch <= '9'; }))
+            return -1;
+          return std::stoi(digits);
+        };
+        for (const auto& entry : fs::directory_iterator(dir, ec)) {
+          const std::string name = entry.path().filename().string();
+          const bool stale =
+              index_after(name, "snapshot_") >= static_cast<int>(snapshots_.size()) ||
+              index_after(name, "checkpoint_") >= state_.checkpoints || name == "summary.json" ||
+              (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0);
+          if (stale && run_file(name)) fs::remove(entry.path(), ec);
+        }
+      }
+    }
+    MPI_Bcast(refusal, sizeof refusal, MPI_CHAR, 0, comm_);
+    if (refusal[0] != 0) throw CaseError("--restart", 0, refusal);
   }
 
   // The watchdog's per-particle triggers, in this order of priority, as keys code * 2^40 + id
@@ -400,6 +831,30 @@ class Simulation {
   /// Timer sections: migrate, halo, neighbours (candidate search), neighbour-select.
   void prepare_neighbours(std::int64_t step, std::array<std::size_t, 4> timer) {
     const auto [t_migrate, t_halo, t_neigh, t_select] = timer;
+    if (skin_ > 0 && step == restart_step_) {
+      // A restart's first step: the lists of the interrupted run's last build.
+      auto swap = [&] {
+        for (std::size_t i = 0; i < particles_.n_local; ++i)
+          std::swap(particles_.x[i], restart_build_[i]);
+      };
+      timers_.time(t_halo, [&] {
+        swap();
+        halo_->build(particles_, ghost_fields_);
+      });
+      timers_.time(t_neigh, [&] {
+        neighbours_.build(particles_, grid_, resolved_.support + skin_, wall_lists_);
+      });
+      timers_.time(t_halo, [&] {
+        swap();
+        restart_build_.clear();
+        halo_->refresh(particles_, ghost_fields_ | FieldSet{Field::Position, Field::Velocity});
+      });
+      rebuilt_ = true;
+      restart_step_ = -1;
+      timers_.time(t_select, [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
+      pairs_ += static_cast<double>(neighbours_.total_pairs());
+      return;
+    }
     rebuilt_ = !lists_valid(step);
     if (rebuilt_) {
       timers_.time(t_migrate, [&] {
@@ -666,6 +1121,10 @@ class Simulation {
   bool wall_lists_ = false, cache_w_ = false, cache_g_ = false;
   bool rebuilt_ = false;
   std::int64_t next_balance_ = kBalanceInterval, next_sort_ = 0;
+  std::vector<Vec<D>> restart_build_;        ///< a restart's list build positions (first step only)
+  std::int64_t restart_step_ = -1;           ///< a restart's first step (Verlet lists), else -1
+  std::string case_yaml_;                    ///< the case as given: stored in checkpoints
+  std::vector<std::string> case_overrides_;  ///< its --set overrides
 };
 
 }  // namespace
@@ -697,6 +1156,38 @@ void check_memory(const Case& c, int ranks, double bound) {
                 bound / 1e9);
   throw c.error("resolution.dx", buf,
                 "a scene that fits: a larger dx, more ranks or --max-memory GB per rank");
+}
+
+Case restart_case(const std::filesystem::path& checkpoint, std::vector<std::string>* overrides) {
+  std::map<std::string, SnapshotAttribute::Value> attributes;
+  try {
+    attributes = read_checkpoint_attributes(checkpoint);
+  } catch (const std::exception& e) {
+    throw CaseError("--restart", 0, std::string("error: --restart ") + e.what());
+  }
+  auto text = [&](const char* key) {
+    const auto it = attributes.find(key);
+    if (it == attributes.end() || !std::holds_alternative<std::string>(it->second))
+      throw CaseError("--restart", 0,
+                      fmt::format("error: --restart {}: the checkpoint lacks its attribute {}",
+                                  checkpoint.string(), key));
+    return std::get<std::string>(it->second);
+  };
+  const std::string yaml = text("checkpoint.case_yaml");
+  if (yaml.empty())
+    throw CaseError(
+        "--restart", 0,
+        fmt::format("error: --restart {}: the checkpoint holds no case text", checkpoint.string()));
+  std::vector<std::string> sets;
+  try {
+    sets = json_texts(nlohmann::json::parse(text("checkpoint.case_overrides")));
+  } catch (const nlohmann::json::exception&) {
+    throw CaseError(
+        "--restart", 0,
+        fmt::format("error: --restart {}: its case overrides cannot be read", checkpoint.string()));
+  }
+  if (overrides) *overrides = sets;
+  return parse_case_text(yaml, text("checkpoint.case_source"), sets);
 }
 
 int run_case(MPI_Comm comm, const Case& c, const RunOptions& options) {

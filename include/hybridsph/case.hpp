@@ -103,7 +103,8 @@ struct Time {
 };
 
 struct Output {
-  double interval = 0.0;  ///< simulated time between snapshots; 0: only first and last
+  double interval = 0.0;             ///< simulated time between snapshots; 0: only first and last
+  double checkpoint_interval = 0.0;  ///< simulated time between checkpoints; 0: none
   std::vector<std::string> fields{"velocity", "density", "pressure"};
 };
 

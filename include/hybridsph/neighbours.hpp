@@ -44,6 +44,9 @@ class NeighbourList {
 
   /// Largest distance a local particle has moved since the last build() (this rank only).
   double displacement(const Particles<D>& particles) const;
+  /// The local positions the last build() remembered (a checkpoint saves them: a restart
+  /// rebuilds the lists from them, as the uninterrupted run built them).
+  const std::vector<Vec<D>>& build_positions() const { return x_build_; }
 
   /// One-shot search (candidates = pairs): every local particle's neighbours within `radius`,
   /// no kernel values.

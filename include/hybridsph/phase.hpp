@@ -96,6 +96,11 @@ class Phase {
   /// This rank's share of the phase's potential energy in the state of the last run() (e.g. the
   /// hybrid's pair potential); summed over ranks into the energy budget.
   virtual double potential_energy() const { return 0.0; }
+  /// What the phase carries from one step to the next besides the particle arrays (e.g.
+  /// DFSPH's last dt), as named numbers, the same on every rank: a checkpoint saves them and a
+  /// restart gives them back through restore_state() (prepare() does not run on a restart).
+  virtual std::map<std::string, double> saved_state() const { return {}; }
+  virtual void restore_state(const std::map<std::string, double>&) {}
 };
 
 template <int D>

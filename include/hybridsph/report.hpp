@@ -40,6 +40,8 @@ class StepCounters {
   /// Collective. Every rank must publish the same keys (phases set their keys every step).
   void add(MPI_Comm comm, const PhaseCounters& step);
   const std::map<std::string, Series>& series() const { return series_; }
+  /// The series of an earlier part of the run (a restart from a checkpoint).
+  void restore(std::map<std::string, Series> series) { series_ = std::move(series); }
 
  private:
   std::map<std::string, Series> series_;

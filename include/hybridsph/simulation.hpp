@@ -7,7 +7,10 @@
 
 #include <mpi.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace hybridsph {
 
@@ -24,6 +27,18 @@ struct RunOptions {
   /// (1 + skin) H are listed and reused until some particle has moved more than skin H / 2
   /// (0: rebuilt every step). 0.2 measured fastest on the 3D dam break (docs/benchmarks.md).
   double skin = 0.2;
+  /// Checkpoint and restart (hybridsph/io/checkpoint.hpp). `restart`: the checkpoint to
+  /// continue from (the case must be restart_case() of it, output_dir its folder); empty: a
+  /// new run. `checkpoint_every_wall`: seconds of wall time between checkpoints (0: none).
+  std::filesystem::path restart;
+  double checkpoint_every_wall = 0.0;
+  /// The case as the user gave it, stored in each checkpoint so that a restart rebuilds the
+  /// same Case: the YAML text (empty: read from Case::source) and the --set overrides.
+  std::string case_yaml;
+  std::vector<std::string> case_overrides;
+  /// Testing: rank 0 raises SIGUSR1 to itself during this step (-1: never), as a batch
+  /// scheduler would.
+  std::int64_t signal_at_step = -1;
 };
 
 /// The file that marks a folder as a hybridsph run's output (what --overwrite may clear).
@@ -31,6 +46,16 @@ inline constexpr const char* kRunMarker = ".hybridsph-run";
 
 /// The exit status of a run the watchdog stopped (bad input is 2).
 inline constexpr int kExitDiverged = 3;
+
+/// The exit status of a run that SIGTERM or SIGUSR1 stopped after writing a checkpoint
+/// (summary.json with "status": "interrupted" names it).
+inline constexpr int kExitInterrupted = 4;
+
+/// The case stored in a checkpoint (its YAML text and --set overrides, parsed again), and the
+/// overrides in `overrides` if not null. Every rank may call it (serial read). Throws
+/// CaseError ("--restart") for a file that is not a checkpoint.
+Case restart_case(const std::filesystem::path& checkpoint,
+                  std::vector<std::string>* overrides = nullptr);
 
 /// Runs the case on `comm`; returns 0 on success, kExitDiverged when the watchdog stopped it
 /// (its message printed by rank 0, summary.json with "status": "diverged"). Throws CaseError for

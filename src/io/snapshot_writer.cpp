@@ -6,6 +6,7 @@
 #include "collective.hpp"
 #include "hdf5_handles.hpp"
 #include "hybridsph/io/xdmf.hpp"
+#include "particle_file.hpp"
 #include "redistribute.hpp"
 
 #include <fmt/format.h>
@@ -184,9 +185,11 @@ void write_hdf5(MPI_Comm comm, const fs::path& file, const SnapshotInfo& info,
 
 }  // namespace
 
-std::filesystem::path write_snapshot(MPI_Comm comm, const std::filesystem::path& dir,
-                                     const SnapshotInfo& info,
-                                     const std::vector<SnapshotGroup>& groups) {
+namespace io {
+
+void write_particle_file(MPI_Comm comm, const std::filesystem::path& dir,
+                         const std::filesystem::path& file, const SnapshotInfo& info,
+                         const std::vector<SnapshotGroup>& groups) {
   const bool root = io::comm_rank(comm) == 0;
   check_input(comm, info, groups);
 
@@ -203,13 +206,15 @@ std::filesystem::path write_snapshot(MPI_Comm comm, const std::filesystem::path&
   io::broadcast_error(comm,
                       ec ? fmt::format("cannot create {}: {}", dir.string(), ec.message()) : "");
 
-  const fs::path file = dir / (snapshot_stem(info.index) + ".h5");
   fs::path tmp = file;
   tmp += ".tmp";
   // Room on the disk, checked before any HDF5 call: a write that fails on one rank inside a
   // collective HDF5 call would leave the others waiting in it.
   if (root) {
     double bytes = 65536.0;  // metadata, attributes
+    for (const auto& attribute : info.attributes)
+      if (const auto* text = std::get_if<std::string>(&attribute.value))
+        bytes += static_cast<double>(text->size());
     for (const auto& group : groups) {
       int columns = 2;  // id, rank
       for (const auto& field : group.fields) columns += field.ncomp;
@@ -232,6 +237,23 @@ std::filesystem::path write_snapshot(MPI_Comm comm, const std::filesystem::path&
   if (root) {
     try {
       fs::rename(tmp, file);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  io::broadcast_error(comm, error);
+}
+
+}  // namespace io
+
+std::filesystem::path write_snapshot(MPI_Comm comm, const std::filesystem::path& dir,
+                                     const SnapshotInfo& info,
+                                     const std::vector<SnapshotGroup>& groups) {
+  const fs::path file = dir / (snapshot_stem(info.index) + ".h5");
+  io::write_particle_file(comm, dir, file, info, groups);
+  std::string error;
+  if (io::comm_rank(comm) == 0) {
+    try {
       write_text_atomically(dir / (snapshot_stem(info.index) + ".xmf"),
                             snapshot_xdmf(info, groups));
     } catch (const std::exception& e) {

@@ -144,6 +144,16 @@ class DfsphSolver {
   explicit DfsphSolver(const DfsphSettings& s) : s_(s) {}
   const DfsphSettings& settings() const { return s_; }
 
+  /// The state kept between steps (the warm start's dt ratios), for checkpoints.
+  std::map<std::string, double> saved_state() const {
+    return {{"dfsph.last_dt", last_dt_}, {"dfsph.last_divergence_dt", last_divergence_dt_}};
+  }
+  void restore_state(const std::map<std::string, double>& state) {
+    if (auto it = state.find("dfsph.last_dt"); it != state.end()) last_dt_ = it->second;
+    if (auto it = state.find("dfsph.last_divergence_dt"); it != state.end())
+      last_divergence_dt_ = it->second;
+  }
+
   /// First phase: density and factors at the new positions, then the divergence solve.
   void divergence_phase(StepContext<D>& ctx) {
     auto& p = ctx.particles;
@@ -356,6 +366,11 @@ class DfsphDivergencePhase : public Phase<D> {
   /// The viscosity after this phase reads the neighbours' density.
   FieldSet refresh_after() const override { return {Field::Density}; }
   void run(StepContext<D>& ctx) override { solver_->divergence_phase(ctx); }
+  /// The solver's state between steps (the density phase shares the solver: saved once here).
+  std::map<std::string, double> saved_state() const override { return solver_->saved_state(); }
+  void restore_state(const std::map<std::string, double>& state) override {
+    solver_->restore_state(state);
+  }
 
  private:
   std::shared_ptr<DfsphSolver<D>> solver_;
