@@ -22,3 +22,12 @@ add_test(NAME cli_command_line
                  --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml)
 set_tests_properties(cli_command_line PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                                  TIMEOUT 300)
+
+# Checkpoint and restart as a cluster job meets them: SIGTERM -> checkpoint, exit 4; --restart
+# on 2 ranks, stopped by SIGUSR1 through mpiexec; a snapshot refused. See check_restart.py.
+add_test(NAME cli_restart
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.py
+                 --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml
+                 --ranks 2 -- ${HYBRIDSPH_MPIEXEC})
+set_tests_properties(cli_restart PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
+                                            PROCESSORS 2 TIMEOUT 300)

@@ -39,11 +39,13 @@ def main():
     if status != 0 or err or not usage.startswith("usage: hybridsph CASE.yaml"):
         failures.append(f"--help: status {status}, stdout {usage!r}, stderr {err!r}")
     for option in ("--output DIR", "--set key=value", "--validate", "--overwrite",
-                   "--max-memory GB", "--quiet", "--version", "--help"):
-        if f"\n  {option} " not in usage:
+                   "--max-memory GB", "--checkpoint-every-wall SECONDS\n", "--restart FILE",
+                   "--quiet", "--version", "--help"):
+        if f"\n  {option}" + ("" if option.endswith("\n") else " ") not in usage:
             failures.append(f"--help does not describe {option}")
     if ("Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
-            "folder, 3 the run diverged" not in usage):
+            "folder, 3 the run diverged" not in usage or
+            "4 stopped\nby SIGTERM or SIGUSR1 after writing a checkpoint" not in usage):
         failures.append("--help does not give the exit statuses")
     if run("-h")[1] != usage:
         failures.append("-h differs from --help")
@@ -76,6 +78,14 @@ def main():
         ([good, "--bogus", "--set", "foo"], "unknown option '--bogus'"),
         (["--help", "--bogus"], "unknown option '--bogus'"),
         (["--validate"], "no case file given"),
+        ([good, "--checkpoint-every-wall", "0"],
+         "--checkpoint-every-wall '0': expected a number of seconds > 0"),
+        ([good, "--checkpoint-every-wall"], "--checkpoint-every-wall needs a value"),
+        (["--restart"], "--restart needs a value"),
+        (["--restart", "x.h5", good], "--restart takes the case from the checkpoint: no case file"),
+        (["--restart", "x.h5", "--set", "time.end=1"],
+         "--restart continues the checkpoint's case in its folder: no --set, --output or "
+         "--overwrite"),
     ]
     for argv, message in mistakes:
         status, out, err = run(*argv)
