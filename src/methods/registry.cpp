@@ -13,11 +13,7 @@ const MethodRoom& gas_method();
 
 const std::vector<const MethodRoom*>& methods() {
   static const std::vector<const MethodRoom*> all{
-      &wcsph_method(),
-      &pcisph_method(),
-      &dfsph_method(),
-      &hybrid_method(),
-      &gas_method(),
+      &wcsph_method(), &pcisph_method(), &dfsph_method(), &hybrid_method(), &gas_method(),
   };
   return all;
 }

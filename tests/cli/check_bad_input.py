@@ -176,6 +176,33 @@ def main():
                                   key="effect", location="--set effect.gravity",
                                   text="did you mean 'effects'?"))
 
+        # Input that cannot hurt (issue 9): each defect a hostile user found, refused with
+        # its key before anything is allocated or written.
+        def refused(name, sets, key, text, location=None):
+            extra = []
+            for x in sets:
+                extra += ["--set", x] if not x.startswith("--") else [x]
+            scenarios.append(Scenario(name, good, extra, key=key,
+                                      location=location or f"--set {sets[-1].split('=')[0]}",
+                                      text=text))
+        refused("overlapping_blocks", ["fluid[1]={box: {lo: [0, 0], hi: [0.2, 0.2]}}"],
+                "fluid[1].box", "overlaps fluid[0]", location="--set fluid[1]")
+        refused("too_many_cells", ["resolution.dx=1e-7"], "resolution.dx", "cells")
+        refused("tiny_mass", ["fluid[0].mass=1e-320"], "fluid[0].mass",
+                "outside the range this solver accepts")
+        refused("huge_density", ["material.rho0=1e308"], "material.rho0",
+                "outside the range this solver accepts")
+        refused("tiny_dt", ["time.dt=1e-320"], "time.dt", "at most 1e12 steps")
+        refused("light_speed", ["fluid[0].velocity=[1e308, 0]"], "fluid[0].velocity[0]",
+                "expected a number in (-299792458, 299792458)", location="--set fluid[0].velocity")
+        refused("huge_domain", ["domain.hi=[1e308, 1]"], "domain.hi[0]", "expected a number in",
+                location="--set domain.hi")
+        refused("name_leaves_out", ["name=.."], "name", "starting with a letter")
+        refused("long_name", ["name=" + "a" * 300], "name", "at most 100")
+        scenarios.append(Scenario("memory_bound", good, ["--max-memory", "1e-6"],
+                                  key="resolution.dx", location=f"{good}:5",
+                                  text="above the bound of"))
+
         # Good input: --validate succeeds, writes nothing, warns once.
         scenarios.append(Scenario("validate_good", good, ["--validate"], status=0))
         scenarios.append(Scenario("validate_warning", good, ["--validate", "--set", "method.eps=0.1"],
