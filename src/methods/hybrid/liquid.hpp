@@ -31,6 +31,7 @@
 #include "methods/hybrid/method.hpp"  // HybridParams, which phases.hpp uses
 #include "methods/hybrid/phases.hpp"
 #include "methods/hybrid/potential.hpp"
+#include "methods/shared/boundary.hpp"
 #include "methods/shared/newmark.hpp"
 
 #include <mpi.h>
@@ -137,15 +138,14 @@ class LiquidPairForce : public Phase<D> {
     for (std::size_t i = 0; i < p.n_local; ++i) {
       if (p.kind[i] != Kind::Fluid) continue;
       Vec<D> force = Vec<D>::Zero();
-      for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-        const std::uint32_t j = nl.index(k);
+      nl.for_each(i, [&](std::uint32_t j, std::size_t) {
         const Vec<D> rij = p.x[i] - p.x[j];
         const double R = rij.norm();
-        if (R <= 0.0) continue;
+        if (R <= 0.0) return;
         const double f = pairs_->force(R);
         if (f != 0.0) force += (f / R) * rij;
         energy_ += (p.kind[j] == Kind::Fluid ? 0.5 : 1.0) * pairs_->energy(R);
-      }
+      });
       p.a[i] += force / p.m[i];
     }
   }
@@ -184,10 +184,9 @@ class EosDisplacementPressure : public Phase<D> {
     for (std::size_t i = 0; i < p.n_local; ++i) {
       const Vec<D> yi = p.x[i] + p.dr[i];
       double rho = p.m[i] * w0;
-      for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) {
-        const std::uint32_t j = nl.index(k);
+      nl.for_each(i, [&](std::uint32_t j, std::size_t) {
         rho += p.m[j] * W.W((yi - p.x[j] - p.dr[j]).norm());
-      }
+      });
       p.rho[i] = rho;
       p.p[i] = p.kind[i] == Kind::Fluid ? std::max(0.0, K_ * (rho / rho0_ - 1.0)) : 0.0;
     }
@@ -247,15 +246,14 @@ class ProjectionPressure : public Phase<D> {
       if (p.kind[i] != Kind::Fluid) continue;
       Vec<D> sum = Vec<D>::Zero();
       double sq = 0.0;
-      for (std::size_t k = ctx.neighbours.offset(i); k < ctx.neighbours.offset(i + 1); ++k) {
-        const std::uint32_t j = ctx.neighbours.index(k);
+      ctx.neighbours.for_each(i, [&](std::uint32_t j, std::size_t) {
         const Vec<D> xij = p.x[i] - p.x[j];
         const double r = xij.norm();
-        if (r <= 0.0) continue;
+        if (r <= 0.0) return;
         const Vec<D> g = (p.m[j] * inv_rho0) * ctx.kernel.gradW(xij, r);
         sum += g;
         if (p.kind[j] == Kind::Fluid) sq += g.squaredNorm();
-      }
+      });
       G_[i] = sum.squaredNorm() + sq;
     }
     int iterations = 0;
@@ -307,46 +305,20 @@ class ProjectionPressure : public Phase<D> {
   double density_at(const Particles<D>& p, const StepContext<D>& ctx, std::size_t i,
                     bool predicted) const {
     double sum = p.m[i] * ctx.kernel.W(0.0);
-    for (std::size_t k = ctx.neighbours.offset(i); k < ctx.neighbours.offset(i + 1); ++k) {
-      const std::uint32_t j = ctx.neighbours.index(k);
+    ctx.neighbours.for_each(i, [&](std::uint32_t j, std::size_t) {
       const Vec<D> xij =
           predicted ? Vec<D>(p.x[i] + p.dr[i] - p.x[j] - p.dr[j]) : Vec<D>(p.x[i] - p.x[j]);
       sum += p.m[j] * ctx.kernel.W(xij.norm());
-    }
+    });
     return sum;
   }
-  /// Adami, Hu & Adams (2012), as PCISPH uses it (pcisph.hpp).
   void wall_pressure(Particles<D>& p, const StepContext<D>& ctx) const {
     Vec<D> g;
     for (int a = 0; a < D; ++a) g[a] = s_.gravity[a];
-    for (std::size_t b = 0; b < p.n_local; ++b) {
-      if (p.kind[b] == Kind::Fluid) continue;
-      double num = 0.0, den = 0.0;
-      for (std::size_t k = ctx.neighbours.offset(b); k < ctx.neighbours.offset(b + 1); ++k) {
-        const std::uint32_t j = ctx.neighbours.index(k);
-        if (p.kind[j] != Kind::Fluid) continue;
-        const Vec<D> xbj = p.x[b] - p.x[j];
-        const double w = ctx.kernel.W(xbj.norm());
-        num += (p.p[j] + s_.rho0 * g.dot(xbj)) * w;
-        den += w;
-      }
-      p.p[b] = den > 0.0 ? std::max(0.0, num / den) : 0.0;
-    }
+    extrapolated_wall_pressure(p, ctx.neighbours, ctx.kernel, s_.rho0, g);
   }
   void pressure_acceleration(const Particles<D>& p, const StepContext<D>& ctx) {
-    const double inv_rho0_2 = 1.0 / (s_.rho0 * s_.rho0);
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
-      Vec<D> acc = Vec<D>::Zero();
-      for (std::size_t k = ctx.neighbours.offset(i); k < ctx.neighbours.offset(i + 1); ++k) {
-        const std::uint32_t j = ctx.neighbours.index(k);
-        const Vec<D> xij = p.x[i] - p.x[j];
-        const double r = xij.norm();
-        if (r <= 0.0) continue;
-        acc -= (p.m[j] * (p.p[i] + p.p[j]) * inv_rho0_2) * ctx.kernel.gradW(xij, r);
-      }
-      a_pres_[i] = acc;
-    }
+    symmetric_pressure_acceleration(p, ctx.neighbours, ctx.kernel, s_.rho0, a_pres_);
   }
 
   ProjectionSettings s_;

@@ -38,6 +38,7 @@
 #pragma once
 
 #include "hybridsph/phase.hpp"
+#include "methods/shared/boundary.hpp"
 
 #include <mpi.h>
 
@@ -182,41 +183,13 @@ class PcisphPressure : public Phase<D> {
     return sum;
   }
 
-  /// Adami et al. (2012): p_b = (sum_f p_f W_bf + rho0 g . sum_f (x_b - x_f) W_bf) / sum_f W_bf
-  /// over the fluid neighbours f of each local boundary particle (0 without any), the walls at
-  /// rest; clamped at 0 like the fluid pressure.
   void wall_pressure(Particles<D>& p, const StepContext<D>& ctx) const {
     Vec<D> g;
     for (int a = 0; a < D; ++a) g[a] = s_.gravity[a];
-    for (std::size_t b = 0; b < p.n_local; ++b) {
-      if (p.kind[b] == Kind::Fluid) continue;
-      double num = 0.0, den = 0.0;
-      ctx.neighbours.for_each(b, [&](std::uint32_t j, std::size_t) {
-        if (p.kind[j] != Kind::Fluid) return;
-        const Vec<D> xbj = p.x[b] - p.x[j];
-        const double w = ctx.kernel.W(xbj.norm());
-        num += (p.p[j] + s_.rho0 * g.dot(xbj)) * w;
-        den += w;
-      });
-      p.p[b] = den > 0.0 ? std::max(0.0, num / den) : 0.0;
-    }
+    extrapolated_wall_pressure(p, ctx.neighbours, ctx.kernel, s_.rho0, g);
   }
-
-  /// a_p,i = -sum_j m_j (p_i + p_j) / rho0^2 grad W_ij; p_j of a wall from wall_pressure().
   void pressure_acceleration(const Particles<D>& p, const StepContext<D>& ctx) {
-    const double inv_rho0_2 = 1.0 / (s_.rho0 * s_.rho0);
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
-      Vec<D> acc = Vec<D>::Zero();
-      ctx.neighbours.for_each(i, [&](std::uint32_t j, std::size_t) {
-        const Vec<D> xij = p.x[i] - p.x[j];
-        const double r = xij.norm();
-        if (r <= 0.0) return;
-        const double pj = p.p[j];
-        acc -= (p.m[j] * (p.p[i] + pj) * inv_rho0_2) * ctx.kernel.gradW(xij, r);
-      });
-      a_pres_[i] = acc;
-    }
+    symmetric_pressure_acceleration(p, ctx.neighbours, ctx.kernel, s_.rho0, a_pres_);
   }
 
   PcisphSettings s_;
