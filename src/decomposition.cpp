@@ -13,7 +13,8 @@ namespace hybridsph {
 
 template <int D>
 Decomposition slab_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
-                                 const std::vector<Vec<D>>& local_positions, int axis) {
+                                 const std::vector<Vec<D>>& local_positions,
+                                 const std::vector<int>& local_work, int axis) {
   int nranks = 1;
   MPI_Comm_size(comm, &nranks);
   const int layers = grid.n(axis);
@@ -25,9 +26,9 @@ Decomposition slab_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
     throw std::invalid_argument(msg.str());
   }
   std::vector<long long> count(static_cast<std::size_t>(layers), 0);
-  for (const auto& x : local_positions) {
-    const auto c = grid.coords(grid.owning_cell(x));
-    ++count[static_cast<std::size_t>(c[axis])];
+  for (std::size_t i = 0; i < local_positions.size(); ++i) {
+    const auto c = grid.coords(grid.owning_cell(local_positions[i]));
+    count[static_cast<std::size_t>(c[axis])] += local_work.empty() ? 1 : local_work[i];
   }
   MPI_Allreduce(MPI_IN_PLACE, count.data(), layers, MPI_LONG_LONG, MPI_SUM, comm);
   const long long total = std::accumulate(count.begin(), count.end(), 0LL);
@@ -90,7 +91,8 @@ void cell_neighbours(const CellGrid<D>& grid, std::int64_t cell, std::vector<idx
 
 template <int D>
 Decomposition metis_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
-                                  const std::vector<Vec<D>>& local_positions) {
+                                  const std::vector<Vec<D>>& local_positions,
+                                  const std::vector<int>& local_work) {
   int nranks = 1, rank = 0;
   MPI_Comm_size(comm, &nranks);
   MPI_Comm_rank(comm, &rank);
@@ -104,14 +106,21 @@ Decomposition metis_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
   if (ncells > std::numeric_limits<idx_t>::max())
     throw std::invalid_argument("the cell grid is too large for METIS (32-bit indices)");
   std::vector<long long> count(static_cast<std::size_t>(ncells), 0);
-  for (const auto& x : local_positions) ++count[static_cast<std::size_t>(grid.owning_cell(x))];
+  std::vector<long long> particles(static_cast<std::size_t>(ncells), 0);
+  for (std::size_t i = 0; i < local_positions.size(); ++i) {
+    const auto cell = static_cast<std::size_t>(grid.owning_cell(local_positions[i]));
+    count[cell] += local_work.empty() ? 1 : local_work[i];
+    ++particles[cell];
+  }
   MPI_Allreduce(MPI_IN_PLACE, count.data(), static_cast<int>(ncells), MPI_LONG_LONG, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, particles.data(), static_cast<int>(ncells), MPI_LONG_LONG, MPI_SUM,
+                comm);
   const long long total = std::accumulate(count.begin(), count.end(), 0LL);
-  // Vertex weights: 16 per particle plus 1, so empty cells weigh almost nothing but METIS
+  // Vertex weights: 16 per unit of work plus 1, so empty cells weigh almost nothing but METIS
   // still spreads them (no zero-weight vertices); edge weights: particles at both ends plus 1.
   constexpr long long kPerParticle = 16;
   if ((total + 1) * kPerParticle + ncells > std::numeric_limits<idx_t>::max())
-    throw std::invalid_argument("too many particles for METIS's 32-bit weights");
+    throw std::invalid_argument("too much work for METIS's 32-bit weights");
 
   std::vector<int> owner(static_cast<std::size_t>(ncells), 0);
   long long edge_cut = 0;
@@ -126,7 +135,8 @@ Decomposition metis_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
       cell_neighbours(grid, cell, around);
       for (idx_t m : around) {
         adjncy.push_back(m);
-        adjwgt.push_back(static_cast<idx_t>(nc + count[static_cast<std::size_t>(m)] + 1));
+        adjwgt.push_back(static_cast<idx_t>(particles[static_cast<std::size_t>(cell)] +
+                                            particles[static_cast<std::size_t>(m)] + 1));
       }
       xadj[static_cast<std::size_t>(cell) + 1] = static_cast<idx_t>(adjncy.size());
     }
@@ -160,17 +170,20 @@ Decomposition metis_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
 }
 
 template Decomposition metis_decomposition<1>(MPI_Comm, const CellGrid<1>&,
-                                              const std::vector<Vec<1>>&);
+                                              const std::vector<Vec<1>>&, const std::vector<int>&);
 template Decomposition metis_decomposition<2>(MPI_Comm, const CellGrid<2>&,
-                                              const std::vector<Vec<2>>&);
+                                              const std::vector<Vec<2>>&, const std::vector<int>&);
 template Decomposition metis_decomposition<3>(MPI_Comm, const CellGrid<3>&,
-                                              const std::vector<Vec<3>>&);
+                                              const std::vector<Vec<3>>&, const std::vector<int>&);
 
 template Decomposition slab_decomposition<1>(MPI_Comm, const CellGrid<1>&,
-                                             const std::vector<Vec<1>>&, int);
+                                             const std::vector<Vec<1>>&, const std::vector<int>&,
+                                             int);
 template Decomposition slab_decomposition<2>(MPI_Comm, const CellGrid<2>&,
-                                             const std::vector<Vec<2>>&, int);
+                                             const std::vector<Vec<2>>&, const std::vector<int>&,
+                                             int);
 template Decomposition slab_decomposition<3>(MPI_Comm, const CellGrid<3>&,
-                                             const std::vector<Vec<3>>&, int);
+                                             const std::vector<Vec<3>>&, const std::vector<int>&,
+                                             int);
 
 }  // namespace hybridsph

@@ -660,14 +660,14 @@ class Simulation {
     }
     particles_.n_local = particles_.size();
     if (skin_ <= 0) {  // lists rebuilt every step: the first migrate() sends each to its owner
-      decomposition_ = slab_decomposition<D>(comm_, grid_, particles_.x, longest_axis(grid_));
+      decomposition_ = decompose(particles_.x, work_of(particles_.kind));
       halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
       return;
     }
     // Verlet lists: the first step rebuilds them from the positions of the interrupted run's
     // last build (prepare_neighbours()), as that run did. Each particle goes to the owner of
     // its build position now, with that position.
-    decomposition_ = slab_decomposition<D>(comm_, grid_, at_build, longest_axis(grid_));
+    decomposition_ = decompose(at_build, work_of(particles_.kind));
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
     const FieldSet fields = particles_.enabled();
     std::vector<std::vector<double>> send(static_cast<std::size_t>(nranks_));
@@ -899,11 +899,14 @@ class Simulation {
                         resolved_.support + skin_, case_.periodic);
     // First pass: a round-robin share of the seeds gives the decomposition its work counts.
     std::vector<Vec<D>> share;
+    std::vector<int> share_work;
     std::int64_t k = 0;
     generate_scene(case_, [&](const SeedParticle& s) {
-      if (k++ % nranks_ == rank_) share.push_back(from3<D>(s.x));
+      if (k++ % nranks_ != rank_) return;
+      share.push_back(from3<D>(s.x));
+      share_work.push_back(work_of(s.kind));
     });
-    decomposition_ = decompose(share);
+    decomposition_ = decompose(share, share_work);
     // Second pass: keep what this rank owns.
     particles_.enable(particle_fields_);
     generate_scene(case_, [&](const SeedParticle& s) {
@@ -922,29 +925,50 @@ class Simulation {
 
   // --- decomposition (slabs or METIS, case key `decomposition`) ------------------------------
 
-  /// The cell -> rank map the case asks for, from the work counts of `positions` (this rank's
-  /// share; the counts are reduced over ranks inside). Collective.
-  Decomposition decompose(const std::vector<Vec<D>>& positions) const {
+  /// The work of one particle for the decomposition, in rough units of pair visits per step.
+  /// A fluid particle runs every phase over its neighbours (walls included); a wall particle
+  /// costs its own list only when some phase reads wall lists (Adami wall pressure), and
+  /// otherwise little more than its place in the cells and the halo. Weighing walls like fluid
+  /// gave the 3D dam break (39,366 fluid, 56,984 wall particles) a time imbalance of 1.59 on two
+  /// slabs (docs/scaling.md).
+  int work_of(Kind kind) const {
+    if (kind == Kind::Fluid) return kFluidWork;
+    return wall_lists_ ? kWallListWork : kWallWork;
+  }
+  std::vector<int> work_of(const std::vector<Kind>& kinds) const {
+    std::vector<int> work(kinds.size());
+    for (std::size_t i = 0; i < kinds.size(); ++i) work[i] = work_of(kinds[i]);
+    return work;
+  }
+  static constexpr int kFluidWork = 8, kWallListWork = 4, kWallWork = 1;
+
+  /// The cell -> rank map the case asks for, from the work of `positions` (this rank's share,
+  /// `work` aligned with it; the sums are reduced over ranks inside). Collective.
+  Decomposition decompose(const std::vector<Vec<D>>& positions,
+                          const std::vector<int>& work) const {
     if (case_.decomposition.type == DecompositionSpec::Type::Metis)
-      return metis_decomposition<D>(comm_, grid_, positions);
-    return slab_decomposition<D>(comm_, grid_, positions, longest_axis(grid_));
+      return metis_decomposition<D>(comm_, grid_, positions, work);
+    return slab_decomposition<D>(comm_, grid_, positions, work, longest_axis(grid_));
   }
 
-  /// Re-partitions (slabs re-cut at the current particle-count quantiles, or METIS on the
-  /// current counts per cell) when the most loaded rank holds more than
-  /// decomposition.imbalance times the mean (the flow moves particles between subdomains).
-  /// Results do not change, only who computes them.
+  /// Re-partitions (slabs re-cut at the current quantiles of the work, or METIS on the current
+  /// work per cell) when the most loaded rank holds more than decomposition.imbalance times the
+  /// mean work (the flow moves particles between subdomains). Results do not change, only who
+  /// computes them.
   void rebalance() {
     if (nranks_ == 1) return;
-    long long counts[2] = {static_cast<long long>(particles_.n_local),
-                           static_cast<long long>(particles_.n_local)};
+    const std::vector<int> work = work_of(
+        std::vector<Kind>(particles_.kind.begin(), particles_.kind.begin() + particles_.n_local));
+    long long counts[2] = {0, 0};
+    for (int w : work) counts[0] += w;
+    counts[1] = counts[0];
     MPI_Allreduce(MPI_IN_PLACE, &counts[0], 1, MPI_LONG_LONG, MPI_MAX, comm_);
     MPI_Allreduce(MPI_IN_PLACE, &counts[1], 1, MPI_LONG_LONG, MPI_SUM, comm_);
     if (static_cast<double>(counts[0]) <=
         case_.decomposition.imbalance * static_cast<double>(counts[1]) / nranks_)
       return;
     particles_.drop_ghosts();
-    decomposition_ = decompose(particles_.x);
+    decomposition_ = decompose(particles_.x, work);
     comm_before_.seconds += halo_->stats().seconds;
     comm_before_.bytes_sent += halo_->stats().bytes_sent;
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);

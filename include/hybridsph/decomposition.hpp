@@ -39,20 +39,24 @@ int longest_axis(const CellGrid<D>& grid) {
 }
 
 /// Slabs: contiguous ranges of cell layers along `axis`, cut at the quantiles of the global
-/// per-layer work (here: particle count, summed over ranks). Collective over `comm`.
-/// Throws if there are fewer cell layers than ranks.
+/// per-layer work: the sum of `local_work` (one whole number per local particle, aligned with
+/// `local_positions`; empty = 1 each) over the layer's particles on all ranks. Collective over
+/// `comm`. Throws if there are fewer cell layers than ranks.
 template <int D>
 Decomposition slab_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
-                                 const std::vector<Vec<D>>& local_positions, int axis);
+                                 const std::vector<Vec<D>>& local_positions,
+                                 const std::vector<int>& local_work, int axis);
 
-/// METIS k-way partition of the cell graph: one vertex per cell, weighted by its global
-/// particle count (summed over ranks, so every rank holds the same graph), edges to the 3^D - 1
-/// cells around it (across periodic faces too), weighted by the particles on both ends (a cut
+/// METIS k-way partition of the cell graph: one vertex per cell, weighted by its global work
+/// (`local_work` as for slabs, summed over ranks, so every rank holds the same graph), edges to
+/// the 3^D - 1 cells around it (across periodic faces too), weighted by the particles on both
+/// ends (a cut
 /// through full cells costs ghosts, a cut through empty ones costs nothing). Rank 0 calls METIS
 /// with a fixed seed and broadcasts the map, so every rank holds the same one and the same
 /// input gives the same partition on every run. Collective over `comm`.
 template <int D>
 Decomposition metis_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
-                                  const std::vector<Vec<D>>& local_positions);
+                                  const std::vector<Vec<D>>& local_positions,
+                                  const std::vector<int>& local_work);
 
 }  // namespace hybridsph

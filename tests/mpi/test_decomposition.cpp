@@ -25,8 +25,8 @@ TEST(MetisDecomposition, SameMapOnEveryRankAndEveryCallBalanced) {
     for (double y = 0.005; y < 0.8; y += 0.01)
       if (k++ % nranks == rank) share.emplace_back(x, y);
   const long long total = k;
-  const Decomposition a = metis_decomposition<2>(MPI_COMM_WORLD, grid, share);
-  const Decomposition b = metis_decomposition<2>(MPI_COMM_WORLD, grid, share);
+  const Decomposition a = metis_decomposition<2>(MPI_COMM_WORLD, grid, share, {});
+  const Decomposition b = metis_decomposition<2>(MPI_COMM_WORLD, grid, share, {});
   EXPECT_EQ(a.owners(), b.owners()) << "the same input must give the same map";
   ASSERT_EQ(static_cast<std::int64_t>(a.owners().size()), grid.size());
   for (int o : a.owners()) ASSERT_TRUE(o >= 0 && o < nranks);

@@ -54,7 +54,7 @@ struct SlabSetup {
   Decomposition decomposition;
   explicit SlabSetup(std::array<bool, 3> per, const std::vector<Vec<2>>& share) : periodic(per) {
     grid = CellGrid<2>(Vec<2>::Zero(), Vec<2>(L, 0.5 * L), radius, periodic);
-    decomposition = slab_decomposition<2>(MPI_COMM_WORLD, grid, share, longest_axis(grid));
+    decomposition = slab_decomposition<2>(MPI_COMM_WORLD, grid, share, {}, longest_axis(grid));
   }
 };
 
