@@ -6,6 +6,7 @@
 #include "hybridsph/phase.hpp"
 #include "methods/shared/newmark.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hybridsph {
@@ -60,11 +61,11 @@ class ArtificialViscosity : public Phase<D> {
   void run(StepContext<D>& ctx) override {
     const double eps2 = 0.01 * h_ * h_;
     const auto& nl = ctx.neighbours;
+    const double nu0 = 2.0 * alpha_ * h_ * c0_;
+    // min(v_ij . x_ij, 0) switches receding pairs off without a branch; one division per pair.
     add_viscous_accelerations(ctx, [&](const ViscousPair<D>& q) -> Vec<D> {
-      const double vr = q.vij.dot(q.rij);
-      if (vr >= 0.0) return Vec<D>::Zero();
-      const double nu = 2.0 * alpha_ * h_ * c0_ / (q.rho_i + q.rho_j);
-      const double Pi = -nu * vr / (q.rij.squaredNorm() + eps2);
+      const double vr = std::min(q.vij.dot(q.rij), 0.0);
+      const double Pi = -nu0 * vr / ((q.rho_i + q.rho_j) * (q.rij.squaredNorm() + eps2));
       return -(q.m_j * Pi * nl.g(q.k)) * q.rij;
     });
   }
