@@ -1,39 +1,49 @@
 # Sod shock tube (Sod 1978), the standard SPH convergence setup: equal particle masses, so the
-# 8:1 density jump is an 8:1 spacing jump (e.g. Price 2012, JCP 231, 759, section 5).
-#   left  (rho, p, v) = (1, 1, 0)      for x < 0
-#   right (rho, p, v) = (0.125, 0.1, 0) for x > 0,  gamma = 1.4, compared at t = 0.15
-# 800 particles on [-0.5, 0) and 100 on (0, 0.5] (dx 1/1600 and 1/200), mass 1/1600 each.
+# 8:1 density jump is an 8:1 spacing jump (e.g. Price 2012, JCP 231, 759, section 5), in the
+# setup of SWIFT's examples/HydroTests/SodShock_1D (Schaller et al. 2024, MNRAS 530, 2378;
+# SPHENIX: Borrow et al. 2022, MNRAS 511, 2367):
+#   left  (rho, p, v) = (1, 1, 0)      on [-0.5, 0)
+#   right (rho, p, v) = (0.125, 0.1, 0) on (0, 0.5],  gamma = 1.4, compared at t = 0.15
+# with 400 k particles on the left and 50 k on the right (dx_L = 1/(800 k), dx_R = 8 dx_L),
+# all of one mass; this file is k = 1. SWIFT's periodic box holds two such tubes, so its
+# "900 particles" is k = 1. Measure: L1(rho) = mean |rho - rho_exact| over the particles within
+# 0.5 of the interface (all of them here), against the exact Riemann solution (Toro 2009,
+# ch. 4; tests/support/riemann.hpp). SWIFT/SPHENIX: 3.02e-3, 1.70e-3, 1.09e-3, 7.15e-4 for
+# k = 1, 2, 4, 8 (issue 10; tests/physics/test_sod.cpp asserts them as bounds).
 #
-# Padding: the tube has no walls and is not periodic, so each end of the gas is a free
-# surface that expands into vacuum and sends a rarefaction inwards at the local sound speed
-# (1.18 on the left, 1.06 on the right): 0.18 and 0.16 by t = 0.15. The gas therefore
-# continues the two states out to [-0.7, 0.7]: the end disturbances stay outside
-# [-0.52, 0.53] (plus one support radius) and never reach the compared range [-0.4, 0.4].
-# The domain box [-1.5, 1.5] only sizes the cell grid: it leaves room for the end particles
-# that fly off into the vacuum (2 c / (gamma - 1) ~ 6 at most).
+# Closed ends: both ends are reflecting walls (method gas: mirror images, docs/method.md). By
+# t = 0.15 the rarefaction head is at -0.18 and the shock at 0.26, so the walls see gas at rest.
+# Other resolutions: --set resolution.dx=0.01/k --set fluid[0].dx=0.00125/k
+#   --set fluid[0].mass=M/k --set fluid[1].mass=M/k (written out as numbers).
 #
-# Kernel: the code has one fixed support radius H = kernel.support * resolution.dx for every
-# particle (no adaptive h yet). resolution.dx is the low-density spacing, so H = 2.4 dx_right
-# is the usual h = 1.2 dx (cubic spline, H = 2h) on the low-density side (4 neighbours at rest,
-# more once shocked); the dense side then has 38 neighbours, i.e. it is over-smoothed
-# relative to an adaptive-h code at the same particle number.
+# Mass: M = rho dx / s = 0.00125 / 1.0018004 with s = dx sum_j W(j dx) = 1.0018004, the
+# summation density of a uniform chain at H = 2.4 dx (cubic spline), so that both uniform
+# states start at exactly their densities (with M = 1/800 they sit 0.18 % high, a constant
+# error of ~1e-3 in L1 at every k: measured 3.38e-3 at k = 1 against 2.97e-3).
+#
+# Kernel: cubic spline, adaptive smoothing lengths H_i = 2.4 (m_i / rho_i) (Price's eta = 1.2,
+# h = H / 2), with the grad-h terms; constant alpha = 1, beta = 2 (no switch: on this tube the
+# Cullen & Dehnen and Morris & Monaghan switches measured 15-20 % higher L1, docs/method.md)
+# and Price's (2008) conductivity.
 name: sod_equal_mass
 dimension: 1
-domain: {lo: [-1.5], hi: [1.5]}
-resolution: {dx: 0.005}
+domain: {lo: [-0.5], hi: [0.5]}
+walls: {sides: [x-, x+]}
+resolution: {dx: 0.01}
 kernel: {type: cubic, support: 2.4}
 fluid:
-  - box: {lo: [-0.7], hi: [0.0]}
-    dx: 0.000625
+  - box: {lo: [-0.5], hi: [0.0]}
+    dx: 0.00125
     density: 1.0
     pressure: 1.0
-    mass: 0.000625
-  - box: {lo: [0.0], hi: [0.7]}
+    mass: 0.0012477535301668803
+  - box: {lo: [0.0], hi: [0.5]}
     density: 0.125
     pressure: 0.1
-    mass: 0.000625
+    mass: 0.0012477535301668803
 material: {rho0: 1.0}
-method: {type: gas, flavour: classical, gamma: 1.4, av_alpha: 1.0, av_beta: 2.0,
-         av_switch: false, conductivity: 1.0}
+method: {type: gas, flavour: classical, gamma: 1.4, smoothing: adaptive, av_switch: none,
+         av_alpha: 1.0, av_beta: 2.0, conductivity: 1.0}
 time: {end: 0.15, cfl: 0.25}
-output: {interval: 0.0, fields: [velocity, density, pressure, internal_energy, mass]}
+output: {interval: 0.0, fields: [velocity, density, pressure, internal_energy, mass,
+                                 support_radius, av_alpha]}

@@ -13,8 +13,8 @@
 # disturbances stay outside [-0.52, 0.53] and never reach the compared range [-0.4, 0.4]. The
 # domain box [-1.5, 1.5] only sizes the cell grid (room for end particles flying off).
 #
-# Kernel: one fixed support radius H = kernel.support * resolution.dx for every particle (no
-# adaptive h yet). resolution.dx is the low-density spacing; H = 3 dx_right = 0.005 gives the
+# Kernel: one fixed support radius H = kernel.support * resolution.dx for every particle
+# (method.smoothing: fixed, the paper's setting; cases/sod_equal_mass.yaml uses adaptive h). resolution.dx is the low-density spacing; H = 3 dx_right = 0.005 gives the
 # right state 4 neighbours at rest and the left 24, and keeps the printed dt = 4e-4 within
 # the CFL limit: dt (c + |v|) / h ~ 4e-4 * 2.2 / 0.0025 = 0.35 in the shocked gas.
 name: sod_paper
@@ -31,7 +31,7 @@ fluid:
     density: 0.125
     pressure: 0.1
 material: {rho0: 1.0}
-method: {type: gas, flavour: classical, gamma: 1.4, av_alpha: 1.0, av_beta: 2.0,
-         av_switch: false, conductivity: 1.0}
+method: {type: gas, flavour: classical, gamma: 1.4, smoothing: fixed, av_alpha: 1.0,
+         av_beta: 2.0, av_switch: none, conductivity: 1.0}
 time: {end: 0.15, dt: 4.0e-4}
-output: {interval: 0.0, fields: [velocity, density, pressure, internal_energy, mass]}
+output: {interval: 0.0, fields: [velocity, density, pressure, internal_energy, mass, support_radius]}

@@ -447,7 +447,8 @@ class Simulation {
       static constexpr std::array<const char*, static_cast<std::size_t>(Field::Count)> names{
           "position",     "velocity",    "density",      "pressure",
           "energy",       "energy_rate", "acceleration", "acceleration_prev",
-          "displacement", "clamped",     "neighbours",   "div_pressure"};
+          "displacement", "clamped",     "neighbours",   "div_pressure",
+          "smoothing",    "omega",       "av_alpha",     "div_velocity"};
       columns.emplace_back(names[static_cast<std::size_t>(f)], f);
     });
     return columns;
@@ -1025,6 +1026,10 @@ class Simulation {
   /// acceleration (Monaghan 1992's force criterion). The same on every rank.
   double time_step() const {
     if (case_.time.dt) return *case_.time.dt;
+    double limit = std::numeric_limits<double>::infinity();  // the phases' own limits
+    for (const auto& phase : phases_) limit = std::min(limit, phase->time_step_limit());
+    MPI_Allreduce(MPI_IN_PLACE, &limit, 1, MPI_DOUBLE, MPI_MIN, comm_);
+    if (std::isfinite(limit)) return std::min(limit, resolved_.dt_max);
     std::array<double, 2> vmax_amax{0.0, 0.0};
     for (std::size_t i = 0; i < particles_.n_local; ++i) {
       if (particles_.kind[i] != Kind::Fluid) continue;

@@ -31,6 +31,10 @@ enum class Field : unsigned {
   Clamped,       ///< number of clamped pairs of the particle this step (hybrid)
   Neighbours,    ///< neighbour count
   DivPressure,   ///< pressure of DFSPH's divergence-free solver (its warm start)
+  Smoothing,     ///< per-particle support radius H_i (gas with adaptive smoothing lengths)
+  Omega,         ///< grad-h correction Omega_i (gas, Springel & Hernquist 2002)
+  AvAlpha,       ///< per-particle artificial-viscosity coefficient alpha_i (gas switch)
+  DivVelocity,   ///< div v of the last evaluation (gas switch; Cullen & Dehnen's d/dt)
   Count
 };
 
@@ -79,6 +83,7 @@ class Particles {
 
   // Optional fields: empty unless enabled.
   std::vector<double> rho, p, u, du, clamped, neighbours, p_div;
+  std::vector<double> h, omega, alpha, div_v;  ///< gas: support H_i, Omega_i, alpha_i, div v_i
   std::vector<Vec<D>> a, a_prev, dr;
 
   std::size_t n_local = 0;  ///< particles [0, n_local) are owned; the rest are ghosts
@@ -139,6 +144,14 @@ class Particles {
         return neighbours;
       case Field::DivPressure:
         return p_div;
+      case Field::Smoothing:
+        return h;
+      case Field::Omega:
+        return omega;
+      case Field::AvAlpha:
+        return alpha;
+      case Field::DivVelocity:
+        return div_v;
       default:
         return m;  // unreachable for scalar fields
     }

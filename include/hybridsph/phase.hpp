@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -96,6 +97,11 @@ class Phase {
   /// This rank's share of the phase's potential energy in the state of the last run() (e.g. the
   /// hybrid's pair potential); summed over ranks into the energy budget.
   virtual double potential_energy() const { return 0.0; }
+  /// This rank's largest stable step after the last run() (e.g. the gas's per-particle signal
+  /// velocity criterion with its own smoothing lengths); infinite: no limit of its own. When
+  /// some phase has one, the MIN over phases and ranks replaces the stepper's CFL estimate from
+  /// the case's single smoothing length and c0 (the first step, before any run(), keeps it).
+  virtual double time_step_limit() const { return std::numeric_limits<double>::infinity(); }
   /// What the phase carries from one step to the next besides the particle arrays (e.g.
   /// DFSPH's last dt), as named numbers, the same on every rank: a checkpoint saves them and a
   /// restart gives them back through restore_state() (prepare() does not run on a restart).

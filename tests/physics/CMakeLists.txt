@@ -22,11 +22,18 @@ endforeach()
 # method"): ctest counts them as passing while they fail, and flags them the day they pass.
 set_tests_properties(test_hybrid_np2 PROPERTIES WILL_FAIL TRUE LABELS "physics;known_failure")
 
-# The Sod tube's hybrid reading is a known failure too (shock behind the exact one, L1 twice to
-# ten times the classical one; numbers in docs/method.md): its own ctest entry, so that the
-# classical checks stay ordinary tests.
+# Shock tubes (tests/physics/test_sod.cpp). Default set: Sod at k = 1, 2 against SWIFT/SPHENIX,
+# Toro 3 at 200 particles per side, the paper's setup. Label slow: Sod at k = 4, 8 and the
+# order, Toro 3 at 800 per side, the other readings (switches, fixed h) printed.
+set(HYBRIDSPH_SOD_SLOW "SodTest.EqualMassBelowSwiftFine:SodTest.OtherReadingsPrinted:ToroTest.Test3StarStateFine")
 set_tests_properties(test_sod_np2 PROPERTIES
-  ENVIRONMENT "${HYBRIDSPH_MPI_ENV};GTEST_FILTER=-SodTest.HybridFlavour")
+  ENVIRONMENT "${HYBRIDSPH_MPI_ENV};GTEST_FILTER=-SodTest.HybridFlavour:${HYBRIDSPH_SOD_SLOW}")
+add_test(NAME test_sod_slow_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_sod>
+                                        --gtest_filter=${HYBRIDSPH_SOD_SLOW})
+set_tests_properties(test_sod_slow_np2 PROPERTIES
+  LABELS "physics;slow" ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 3600)
+# The hybrid reading on the equal-mass tube is a known failure (L1 and shock position; numbers
+# in docs/method.md): its own ctest entry, so that the classical checks stay ordinary tests.
 add_test(NAME test_sod_hybrid_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_sod>
                                           --gtest_filter=SodTest.HybridFlavour)
 set_tests_properties(test_sod_hybrid_np2 PROPERTIES

@@ -1,16 +1,24 @@
-// Sod's shock tube (Sod 1978) with the classical compressible SPH of method gas, against the
-// exact Riemann solution (tests/support/riemann.hpp, Toro 2009 ch. 4) at t = 0.15:
-//   - EqualMass (cases/sod_equal_mass.yaml, the standard convergence setup): the L1 density
-//     error over x in [-0.4, 0.4] below a bound from the literature, the total energy
-//     conserved, the shock where the exact solution puts it;
-//   - PaperSetup (cases/sod_paper.yaml, the paper's 1200/300 particles and dt = 4e-4): the
-//     same energy and shock checks; its L1 error is printed, not bounded (the literature bound
-//     below is for the equal-mass setup).
+// Shock tubes with the compressible SPH of method gas, against the exact Riemann solution
+// (tests/support/riemann.hpp, Toro 2009 ch. 4):
+//   - Sod equal-mass tube (cases/sod_equal_mass.yaml, SWIFT's SodShock_1D setup and measure):
+//     400 k particles left, 50 k right on [-0.5, 0.5] with reflecting walls, L1(rho) at t = 0.15
+//     = mean |rho - rho_exact| over the particles within 0.5 of the interface, at or below
+//     SWIFT/SPHENIX's for k = 1, 2, 4 (default set) and 8 (label slow), the observed order
+//     log2(L1(k) / L1(2k)) at least 0.8, the total energy conserved, the shock in place;
+//   - Toro's test 3 (Toro 2009, table 4.1: left (1, 0, 1000), right (1, 0, 0.01), t = 0.012):
+//     the star pressure and velocity within 3 % of the exact solver's (p* = 460.894,
+//     u* = 19.5975), the star densities within 3 % too;
+//   - the paper's setup (cases/sod_paper.yaml, fixed h): energy and shock checks;
+//   - the hybrid flavour (known failure, its own ctest entry).
 //
-// Measured numbers are printed on rank 0 for the report. The bounds are fixed from the sources
-// named below, never from the measured values: if the physics fails, this test fails.
+// SWIFT/SPHENIX numbers: SWIFT's examples/HydroTests/SodShock_1D with the SPHENIX scheme
+// (Borrow et al. 2022, MNRAS 511, 2367; SWIFT: Schaller et al. 2024, MNRAS 530, 2378), L1(rho)
+// measured as above at the same particle numbers, as quoted in issue 10: 3.02e-3, 1.70e-3,
+// 1.09e-3, 7.15e-4 for k = 1, 2, 4, 8. The bounds come from there and from the issue's targets,
+// never from this code's output: if the physics misses them, this test fails.
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
+#include "hybridsph/scene.hpp"
 #include "hybridsph/simulation.hpp"
 #include "support/riemann.hpp"
 
@@ -24,43 +32,37 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
-#include <numeric>
+#include <map>
 #include <string>
 #include <vector>
 
 namespace hybridsph {
 namespace {
 
-using testing::json_number;
-using testing::read_text;
 using testing::shared_temp_dir;
 
 constexpr double kGamma = 1.4;
 constexpr double kTime = 0.15;
-constexpr double kXmin = -0.4, kXmax = 0.4;  // the range the padded tube leaves undisturbed
 const riemann::GasState kLeft{1.0, 0.0, 1.0};
 const riemann::GasState kRight{0.125, 0.0, 0.1};
 
-// L1 bound for the density, mean |rho - rho_exact| over [-0.4, 0.4] (integral / length).
-// Source: the density L1 errors that SPH method papers report for the 1D Sod tube with a few
-// hundred to a thousand particles and standard artificial viscosity are of order 1e-2 (Price
-// 2012, JCP 231, 759; Puri & Ramachandran 2014, JCP 270, 432). CAUTION: this is the
-// order of magnitude as remembered by the author of this test; the tables themselves could not
-// be retrieved while writing it (no access to the papers). Replace it with a quoted number.
-constexpr double kL1Bound = 1.0e-2;
+/// SWIFT/SPHENIX L1(rho) on SodShock_1D (issue 10; see the file's head), by k.
+const std::map<int, double> kSwiftL1{{1, 3.02e-3}, {2, 1.70e-3}, {4, 1.09e-3}, {8, 7.15e-4}};
+/// The issue's target for the observed order of convergence.
+constexpr double kMinOrder = 0.8;
 // Energy: the momentum and energy equations conserve E = sum m (v^2/2 + u) exactly in time-
-// continuous form; symplectic Euler adds a first-order error, dt^2/2 sum m |a|^2 per step,
+// continuous form and the mirror walls do no work; symplectic Euler adds a first-order error,
 // largest at the shock. 1 % over the run is the bound for "conserved up to the time error".
 constexpr double kEnergyBound = 1.0e-2;
-// Shock position: within 3 smoothing lengths h (= support / 2, cubic spline) of the exact one.
+// Shock position: within 3 smoothing lengths h of the shocked gas (H / 2) of the exact one.
 constexpr double kShockLengths = 3.0;
 
-/// Speed of the right-moving shock (Toro 2009, ch. 4: S_R from the star pressure).
-double shock_speed(const riemann::StarState& star) {
-  const double cr = riemann::sound_speed(kRight, kGamma);
-  return kRight.u + cr * std::sqrt((kGamma + 1) / (2 * kGamma) * star.p / kRight.p +
-                                   (kGamma - 1) / (2 * kGamma));
+int rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
 }
 
 double total_energy(const SnapshotData& s) {
@@ -76,122 +78,295 @@ double total_energy(const SnapshotData& s) {
   return e;
 }
 
-struct SodResult {
-  double l1 = 0.0;            ///< integral of |rho - exact| over [-0.4, 0.4] / 0.8
-  double l1_particles = 0.0;  ///< mean |rho - exact| over the particles there (splash's norm)
-  double energy_drift = 0.0;  ///< (E_end - E_0) / E_0
-  double shock = 0.0, shock_exact = 0.0, h = 0.0;
-  double time = 0.0, wall = 0.0;
+struct TubeRun {
+  SnapshotData first, last;
+  double wall = 0.0;
+  bool ok = false;
 };
 
-/// Runs the case on all ranks; rank 0 reads the first and the last snapshot and measures.
-SodResult run_sod(const std::string& case_name, const std::vector<std::string>& overrides = {}) {
+/// Runs the case on all ranks; rank 0 reads the first and the last snapshot.
+TubeRun run_tube(const std::string& case_name, const std::vector<std::string>& overrides,
+                 const std::string& tag) {
   const Case c =
       parse_case(std::string(HYBRIDSPH_SOURCE_DIR) + "/cases/" + case_name + ".yaml", overrides);
-  const auto dir = shared_temp_dir(case_name);
+  const auto dir = shared_temp_dir(tag);
   RunOptions options;
   options.progress = false;
   options.output_dir = dir;
   const double wall0 = MPI_Wtime();
-  EXPECT_EQ(run_case(MPI_COMM_WORLD, c, options), 0);
-  SodResult r;
+  const int status = run_case(MPI_COMM_WORLD, c, options);
+  EXPECT_EQ(status, 0);
+  TubeRun r;
   r.wall = MPI_Wtime() - wall0;
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank == 0) {
-    const auto first = read_snapshot(dir / "snapshot_00000.h5", "fluid");
-    const auto last = read_snapshot(dir / "snapshot_00001.h5", "fluid");
-    r.time = last.time;
-    r.energy_drift = (total_energy(last) - total_energy(first)) / total_energy(first);
-
-    const auto& pos = last.field("position");
-    const auto& rho = last.field("density");
-    const auto& pr = last.field("pressure");
-    const auto& m = last.field("mass");
-    std::vector<double> x;
-    std::vector<std::int64_t> in_range;
-    for (std::int64_t i = 0; i < last.count; ++i) {
-      const double xi = pos[3 * i];
-      if (xi >= kXmin && xi <= kXmax) {
-        x.push_back(xi);
-        in_range.push_back(i);
-      }
-    }
-    const auto exact = riemann::exact_profile(kLeft, kRight, kGamma, 0.0, last.time, x);
-    double integral = 0.0, sum = 0.0;
-    for (std::size_t k = 0; k < x.size(); ++k) {
-      const std::int64_t i = in_range[k];
-      const double err = std::abs(rho[i] - exact[k].rho);
-      integral += err * m[i] / rho[i];  // particle volume m / rho as the quadrature weight
-      sum += err;
-    }
-    r.l1 = integral / (kXmax - kXmin);
-    r.l1_particles = x.empty() ? 0.0 : sum / static_cast<double>(x.size());
-
-    // Shock: the rightmost particle whose pressure is above the middle of the jump p* -> p_R
-    // (the pressure is continuous at the contact, so its only jump on the right is the shock).
-    const auto star = riemann::solve_star(kLeft, kRight, kGamma);
-    const double p_mid = 0.5 * (star.p + kRight.p);
-    r.shock = -1e300;
-    for (std::int64_t i = 0; i < last.count; ++i)
-      if (pos[3 * i] > 0.0 && pos[3 * i] <= kXmax && pr[i] > p_mid)
-        r.shock = std::max(r.shock, pos[3 * i]);
-    r.shock_exact = shock_speed(star) * last.time;
-    r.h = 0.5 * c.kernel.support * c.dx;
+  r.ok = status == 0;
+  if (rank() == 0 && r.ok) {
+    r.first = read_snapshot(dir / "snapshot_00000.h5", "fluid");
+    r.last = read_snapshot(dir / "snapshot_00001.h5", "fluid");
     std::filesystem::remove_all(dir);
   }
   MPI_Barrier(MPI_COMM_WORLD);
   return r;
 }
 
-void print(const std::string& name, const SodResult& r) {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank != 0) return;
-  std::cout << "[sod] " << name << ": t = " << r.time << ", L1(rho) over [-0.4, 0.4] = " << r.l1
-            << " (integral), " << r.l1_particles << " (particle mean); energy drift "
-            << r.energy_drift << "; shock at " << r.shock << " (exact " << r.shock_exact
-            << ", h = " << r.h << "); wall " << r.wall << " s\n";
+std::string number(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
 }
 
-TEST(SodTest, EqualMass) {
-  const SodResult r = run_sod("sod_equal_mass");
-  print("sod_equal_mass", r);
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank != 0) return;
+/// The overrides of cases/sod_equal_mass.yaml for 400 k / 50 k particles. The mass is the
+/// case file's rule, rho dx / s with s the summation density of a uniform chain at the case's
+/// H / dx (so that the uniform states start at their densities); `plain_mass`: rho dx.
+std::vector<std::string> sod_resolution(int k, std::vector<std::string> extra = {},
+                                        bool plain_mass = false) {
+  const double dx_l = 1.0 / (800.0 * k);
+  const double s =
+      plain_mass ? 1.0 : lattice_kernel_sum(1, LatticeKind::Cubic, KernelKind::Cubic, 2.4);
+  const double m = dx_l / s;
+  std::vector<std::string> o{"resolution.dx=" + number(8 * dx_l), "fluid[0].dx=" + number(dx_l),
+                             "fluid[0].mass=" + number(m), "fluid[1].mass=" + number(m)};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return o;
+}
+
+struct SodResult {
+  double l1 = 0.0;  ///< mean |rho - exact| over the particles within 0.5 of the interface
+  double energy_drift = 0.0;
+  double shock = 0.0, shock_exact = 0.0, h_shocked = 0.0;
+  double time = 0.0, wall = 0.0;
+  std::int64_t particles = 0;
+};
+
+/// Speed of the right-moving shock (Toro 2009, ch. 4: S_R from the star pressure).
+double shock_speed(const riemann::StarState& star) {
+  const double cr = riemann::sound_speed(kRight, kGamma);
+  return kRight.u + cr * std::sqrt((kGamma + 1) / (2 * kGamma) * star.p / kRight.p +
+                                   (kGamma - 1) / (2 * kGamma));
+}
+
+SodResult measure_sod(const TubeRun& run, double x_half = 0.5) {
+  SodResult r;
+  r.wall = run.wall;
+  if (rank() != 0 || !run.ok) return r;
+  const auto& last = run.last;
+  r.time = last.time;
+  r.energy_drift = (total_energy(last) - total_energy(run.first)) / total_energy(run.first);
+  const auto& pos = last.field("position");
+  const auto& rho = last.field("density");
+  const auto& pr = last.field("pressure");
+  std::vector<double> x;
+  std::vector<std::int64_t> in_range;
+  for (std::int64_t i = 0; i < last.count; ++i)
+    if (std::abs(pos[3 * i]) <= x_half) {
+      x.push_back(pos[3 * i]);
+      in_range.push_back(i);
+    }
+  const auto exact = riemann::exact_profile(kLeft, kRight, kGamma, 0.0, last.time, x);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) sum += std::abs(rho[in_range[k]] - exact[k].rho);
+  r.l1 = x.empty() ? 0.0 : sum / static_cast<double>(x.size());
+  if (const char* dump = std::getenv("HYBRIDSPH_SOD_DUMP")) {  // x rho rho_exact p u alpha H
+    std::ofstream out(dump);
+    const auto& u = last.field("internal_energy");
+    const auto& vel = last.field("velocity");
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const auto i = in_range[k];
+      out << x[k] << " " << rho[i] << " " << exact[k].rho << " " << pr[i] << " " << exact[k].p
+          << " " << vel[3 * i] << " " << u[i] << "\n";
+    }
+  }
+  r.particles = static_cast<std::int64_t>(x.size());
+  // Shock: the rightmost particle whose pressure is above the middle of the jump p* -> p_R.
+  const auto star = riemann::solve_star(kLeft, kRight, kGamma);
+  const double p_mid = 0.5 * (star.p + kRight.p);
+  r.shock = -1e300;
+  std::int64_t at = 0;
+  for (std::int64_t i = 0; i < last.count; ++i)
+    if (pos[3 * i] > 0.0 && pr[i] > p_mid && pos[3 * i] > r.shock) {
+      r.shock = pos[3 * i];
+      at = i;
+    }
+  r.shock_exact = shock_speed(star) * last.time;
+  const auto& H = last.field("support_radius");
+  r.h_shocked = 0.5 * H[at];
+  return r;
+}
+
+void print_sod(const std::string& name, const SodResult& r) {
+  if (rank() != 0) return;
+  std::cout << "[sod] " << name << ": t = " << r.time << ", " << r.particles
+            << " particles, L1(rho) = " << r.l1 << "; energy drift " << r.energy_drift
+            << "; shock at " << r.shock << " (exact " << r.shock_exact << ", h " << r.h_shocked
+            << "); wall " << r.wall << " s\n";
+}
+
+SodResult sod(int k, const std::vector<std::string>& extra = {}, const std::string& label = "",
+              bool plain_mass = false) {
+  const auto run =
+      run_tube("sod_equal_mass", sod_resolution(k, extra, plain_mass), "sod" + std::to_string(k));
+  SodResult r = measure_sod(run);
+  print_sod("sod_equal_mass k = " + std::to_string(k) + label, r);
+  return r;
+}
+
+void expect_sod(int k, const SodResult& r) {
+  if (rank() != 0) return;
   EXPECT_NEAR(r.time, kTime, 1e-9);
-  EXPECT_LT(r.l1, kL1Bound) << "L1 density error above the literature bound";
-  EXPECT_LT(std::abs(r.energy_drift), kEnergyBound) << "total energy not conserved";
-  EXPECT_LT(std::abs(r.shock - r.shock_exact), kShockLengths * r.h) << "shock misplaced";
+  EXPECT_LE(r.l1, kSwiftL1.at(k)) << "k = " << k << ": L1(rho) above SWIFT/SPHENIX's";
+  EXPECT_LT(std::abs(r.energy_drift), kEnergyBound) << "k = " << k << ": energy not conserved";
+  EXPECT_LT(std::abs(r.shock - r.shock_exact), kShockLengths * r.h_shocked)
+      << "k = " << k << ": shock misplaced";
+}
+
+void expect_order(int k, const SodResult& coarse, const SodResult& fine) {
+  if (rank() != 0) return;
+  const double order = std::log2(coarse.l1 / fine.l1);
+  std::cout << "[sod] observed order k = " << k << " -> " << 2 * k << ": " << order << "\n";
+  EXPECT_GE(order, kMinOrder) << "k = " << k << " -> " << 2 * k;
+}
+
+TEST(SodTest, EqualMassBelowSwiftCoarse) {
+  const SodResult r1 = sod(1), r2 = sod(2);
+  expect_sod(1, r1);
+  expect_sod(2, r2);
+  expect_order(1, r1, r2);
+}
+
+// k = 4 and 8 (1800 and 3600 particles, about a minute each on 2 ranks here): label slow.
+TEST(SodTest, EqualMassBelowSwiftFine) {
+  const SodResult r2 = sod(2), r4 = sod(4), r8 = sod(8);
+  expect_sod(4, r4);
+  expect_sod(8, r8);
+  expect_order(2, r2, r4);
+  expect_order(4, r4, r8);
+}
+
+// The other readings kept as options, printed for the comparison in docs/method.md (no
+// literature bound for them; conservation asserted): the Cullen & Dehnen and Morris & Monaghan
+// switches, fixed h (no switch), masses rho dx (uniform states 0.18 % dense) and the hybrid
+// flavour without chi. Label slow.
+TEST(SodTest, OtherReadingsPrinted) {
+  for (const int k : {1, 2, 4}) {
+    std::vector<SodResult> r;
+    r.push_back(sod(k, {"method.av_switch=cullen_dehnen"}, " (Cullen & Dehnen switch)"));
+    r.push_back(sod(k, {"method.av_switch=morris_monaghan"}, " (Morris & Monaghan switch)"));
+    r.push_back(sod(k, {"method.smoothing=fixed"}, " (fixed h)"));
+    r.push_back(sod(k, {}, " (masses rho dx)", true));
+    r.push_back(
+        sod(k, {"method.flavour=hybrid", "method.chi=false"}, " (hybrid flavour, chi off)"));
+    if (rank() != 0) continue;
+    for (const auto& x : r) EXPECT_LT(std::abs(x.energy_drift), kEnergyBound);
+  }
 }
 
 TEST(SodTest, PaperSetup) {
-  const SodResult r = run_sod("sod_paper");
-  print("sod_paper", r);
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank != 0) return;
+  const auto run = run_tube("sod_paper", {}, "sod_paper");
+  const SodResult r = measure_sod(run, 0.4);
+  print_sod("sod_paper (L1 over [-0.4, 0.4])", r);
+  if (rank() != 0) return;
   EXPECT_NEAR(r.time, kTime, 1e-9);
   EXPECT_LT(std::abs(r.energy_drift), kEnergyBound) << "total energy not conserved";
-  EXPECT_LT(std::abs(r.shock - r.shock_exact), kShockLengths * r.h) << "shock misplaced";
+  EXPECT_LT(std::abs(r.shock - r.shock_exact), kShockLengths * r.h_shocked) << "shock misplaced";
 }
 
-// The hybrid's compressible reading (docs/method.md, open point 9), the same two setups: both
-// runs are reported against the exact solution whichever wins; the test asserts what must hold
-// for any reading (energy conservation, shock position), not which one is more accurate.
+// The hybrid's compressible reading (docs/method.md, open point 9) on the equal-mass tube:
+// what must hold for any reading (energy conservation, shock position) and the same L1 bound.
 TEST(SodTest, HybridFlavour) {
-  for (const std::string name : {"sod_equal_mass", "sod_paper"}) {
-    const SodResult r = run_sod(name, {"method.flavour=hybrid"});
-    print(name + " (hybrid)", r);
-    int rank = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-    if (rank != 0) continue;
-    EXPECT_NEAR(r.time, kTime, 1e-9);
-    EXPECT_LT(std::abs(r.energy_drift), kEnergyBound) << name << ": total energy not conserved";
-    EXPECT_LT(std::abs(r.shock - r.shock_exact), kShockLengths * r.h)
-        << name << ": shock misplaced";
-  }
+  const SodResult r = sod(1, {"method.flavour=hybrid"}, " (hybrid flavour)");
+  expect_sod(1, r);
+}
+
+// --- Toro's test 3 ------------------------------------------------------------------------
+
+/// Toro (2009) table 4.1, test 3, on [-0.5, 0.5] with the interface at 0 (Toro's x0 = 0.5 on
+/// [0, 1]), t = 0.012; equal densities, hence equal masses and spacing: 200 particles per side
+/// (default set), 800 (label slow).
+constexpr const char* kToro3 = R"(
+name: toro3
+dimension: 1
+domain: {lo: [-0.5], hi: [0.5]}
+walls: {sides: [x-, x+]}
+resolution: {dx: 0.000625}
+kernel: {type: cubic, support: 2.4}
+fluid:
+  - box: {lo: [-0.5], hi: [0.0]}
+    density: 1.0
+    pressure: 1000.0
+    mass: 0.000625
+  - box: {lo: [0.0], hi: [0.5]}
+    density: 1.0
+    pressure: 0.01
+    mass: 0.000625
+material: {rho0: 1.0}
+method: {type: gas, gamma: 1.4, smoothing: adaptive, av_switch: cullen_dehnen}
+time: {end: 0.012, cfl: 0.25}
+output: {interval: 0.0, fields: [velocity, density, pressure, internal_energy, mass,
+                                 support_radius]}
+)";
+
+void toro3(int per_side) {
+  const auto dir = shared_temp_dir("toro3");
+  // Masses rho dx / s, as cases/sod_equal_mass.yaml: the uniform states start at their densities.
+  const double chain = lattice_kernel_sum(1, LatticeKind::Cubic, KernelKind::Cubic, 2.4);
+  const std::string dx = number(0.5 / per_side), m = number(0.5 / per_side / chain);
+  const Case c = parse_case_text(
+      kToro3, "toro3.yaml", {"resolution.dx=" + dx, "fluid[0].mass=" + m, "fluid[1].mass=" + m});
+  RunOptions options;
+  options.progress = false;
+  options.output_dir = dir;
+  const double wall0 = MPI_Wtime();
+  ASSERT_EQ(run_case(MPI_COMM_WORLD, c, options), 0);
+  const double wall = MPI_Wtime() - wall0;
+  if (rank() != 0) return;
+  const auto s = read_snapshot(dir / "snapshot_00001.h5", "fluid");
+  std::filesystem::remove_all(dir);
+  const riemann::GasState left{1.0, 0.0, 1000.0}, right{1.0, 0.0, 0.01};
+  const auto star = riemann::solve_star(left, right, kGamma);
+  const double t = s.time;
+  const double c_star_l = std::sqrt(kGamma * star.p / star.rho_l);
+  const double x_tail = (star.u - c_star_l) * t, x_contact = star.u * t;
+  const double cr = riemann::sound_speed(right, kGamma);
+  const double x_shock = (right.u + cr * std::sqrt((kGamma + 1) / (2 * kGamma) * star.p / right.p +
+                                                   (kGamma - 1) / (2 * kGamma))) *
+                         t;
+  // Plateau means over the exact star regions, each trimmed by a quarter of its width at both
+  // ends (the smoothed fan tail, contact and shock).
+  const auto& pos = s.field("position");
+  const auto& p = s.field("pressure");
+  const auto& v = s.field("velocity");
+  const auto& rho = s.field("density");
+  auto mean_over = [&](const std::vector<double>& f, int stride, double a, double b) {
+    const double lo = a + 0.25 * (b - a), hi = b - 0.25 * (b - a);
+    double sum = 0.0;
+    int n = 0;
+    for (std::int64_t i = 0; i < s.count; ++i)
+      if (pos[3 * i] > lo && pos[3 * i] < hi) {
+        sum += f[stride * i];
+        ++n;
+      }
+    return n > 0 ? sum / n : NAN;
+  };
+  const double p_star = mean_over(p, 1, x_tail, x_shock);
+  const double u_star = mean_over(v, 3, x_tail, x_shock);
+  const double rho_l = mean_over(rho, 1, x_tail, x_contact);
+  const double rho_r = mean_over(rho, 1, x_contact, x_shock);
+  std::cout << "[toro3] " << per_side << " particles per side: p* " << p_star << " (exact "
+            << star.p << "), u* " << u_star << " (exact " << star.u << "), rho*L " << rho_l
+            << " (exact " << star.rho_l << "), rho*R " << rho_r << " (exact " << star.rho_r
+            << "); wall " << wall << " s\n";
+  EXPECT_NEAR(star.p, 460.894, 1e-3);  // Toro (2009), table 4.2
+  EXPECT_NEAR(p_star / star.p, 1.0, 0.03) << "star pressure";
+  EXPECT_NEAR(u_star / star.u, 1.0, 0.03) << "star velocity";
+  EXPECT_NEAR(rho_l / star.rho_l, 1.0, 0.03) << "star density left of the contact";
+  EXPECT_NEAR(rho_r / star.rho_r, 1.0, 0.03) << "star density right of the contact";
+}
+
+TEST(ToroTest, Test3StarState) {
+  toro3(200);
+}
+
+TEST(ToroTest, Test3StarStateFine) {
+  toro3(800);
 }
 
 }  // namespace

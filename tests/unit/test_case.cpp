@@ -232,7 +232,7 @@ TEST(CaseParse, MethodParametersOfEachType) {
   EXPECT_EQ(g.method.get<GasParams>().flavour, GasFlavour::Hybrid);
   EXPECT_DOUBLE_EQ(g.method.get<GasParams>().av_alpha, 0.5);
   EXPECT_DOUBLE_EQ(g.method.get<GasParams>().av_beta, 1);
-  EXPECT_FALSE(g.method.get<GasParams>().av_switch);
+  EXPECT_EQ(g.method.get<GasParams>().av_switch, GasAvSwitch::None);
   EXPECT_DOUBLE_EQ(g.method.get<GasParams>().conductivity, 0);
 }
 

@@ -31,7 +31,7 @@ struct OutputField {
 /// In the order a case lists them in messages; position first (always written). A column
 /// whose field the run's phases do not allocate is not written, even when listed (clamped
 /// without the hybrid method).
-inline constexpr std::array<OutputField, 9> kSnapshotFields{{
+inline constexpr std::array<OutputField, 11> kSnapshotFields{{
     {"position", 3, Field::Position, true, true, true},
     {"velocity", 3, Field::Velocity, true, false, false},
     {"density", 1, Field::Density, true, false, false},
@@ -41,6 +41,8 @@ inline constexpr std::array<OutputField, 9> kSnapshotFields{{
     {"internal_energy", 1, Field::Energy, true, false, false},
     {"clamped", 1, Field::Clamped, true, false, false},
     {"neighbours", 1, Field::Neighbours, true, false, false},
+    {"support_radius", 1, Field::Smoothing, true, false, false},
+    {"av_alpha", 1, Field::AvAlpha, true, false, false},
 }};
 
 constexpr bool components_match_storage() {
