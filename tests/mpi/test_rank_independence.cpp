@@ -243,6 +243,33 @@ output: {interval: 100, fields: [velocity, density, pressure, internal_energy]}
                         "tube");
 }
 
+// 1D gas in a closed tube (reflecting walls: mirror images), adaptive smoothing lengths and the
+// Cullen & Dehnen switch (per-particle alpha and div v carried between steps).
+TEST(RankIndependenceTest, ClosedShockTube1DBitwise) {
+  expect_same_positions(R"(
+dimension: 1
+domain: {lo: [-0.5], hi: [0.5]}
+walls: {sides: [x-, x+]}
+resolution: {dx: 0.01}
+kernel: {type: cubic, support: 2.4}
+fluid:
+  - box: {lo: [-0.5], hi: [0.0]}
+    dx: 0.00125
+    density: 1.0
+    pressure: 1.0
+    mass: 0.00125
+  - box: {lo: [0.0], hi: [0.5]}
+    density: 0.125
+    pressure: 0.1
+    mass: 0.00125
+material: {rho0: 1.0}
+method: {type: gas, gamma: 1.4, av_switch: cullen_dehnen}
+time: {end: 10, cfl: 0.25, max_steps: 200}
+output: {interval: 100, fields: [velocity, density, pressure, internal_energy]}
+)",
+                        "closed_tube");
+}
+
 TEST(RankIndependenceTest, PeriodicShearBitwise) {
   expect_same_positions(R"(
 dimension: 2

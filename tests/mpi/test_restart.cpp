@@ -151,8 +151,10 @@ effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
                          "restart_hybrid");
 }
 
-// A 2D gas shock tube (periodic across the tube): internal energy, and prepare() (the initial
-// u from the pressure) must not run again on the restart.
+// A 2D gas shock tube (periodic across the tube): internal energy, adaptive smoothing lengths,
+// and prepare() (the initial u and h from the seeds) must not run again on the restart.
+// h_max_factor 1.5: the lists' radius (1.5 x the largest initial support, plus the skin) must
+// fit across the periodic width 0.1.
 TEST(RestartTest, GasBitwise) {
   expect_restart_bitwise(R"(
 dimension: 2
@@ -171,7 +173,7 @@ fluid:
     pressure: 0.1
     mass: 5.0e-5
 material: {rho0: 1.0}
-method: {type: gas, gamma: 1.4}
+method: {type: gas, gamma: 1.4, h_max_factor: 1.5}
 )",
                          "restart_gas");
 }

@@ -49,7 +49,7 @@ class Gas : public MethodOf<Gas> {
           {"adaptive", GasSmoothing::Adaptive}, {"fixed", GasSmoothing::Fixed}});
     read_number(m, "h_max_factor", p->h_max_factor, at_least(1));
     read_number(m, "av_alpha", p->av_alpha, at_least(0));
-    if (auto x = m.get("av_alpha_min")) p->av_alpha_min = x->number(at_least(0));
+    read_number(m, "av_alpha_min", p->av_alpha_min, at_least(0));
     read_number(m, "av_beta", p->av_beta, at_least(0));
     if (auto x = m.get("av_switch")) {
       // YAML booleans are accepted: false = none, true = Morris & Monaghan (1997).
@@ -64,7 +64,7 @@ class Gas : public MethodOf<Gas> {
             {"morris_monaghan", GasAvSwitch::MorrisMonaghan},
             {"cullen_dehnen", GasAvSwitch::CullenDehnen}});
     }
-    if (p->av_alpha_min && p->av_switch != GasAvSwitch::None && *p->av_alpha_min > p->av_alpha)
+    if (p->av_switch != GasAvSwitch::None && p->av_alpha_min > p->av_alpha)
       m.get("av_alpha_min")->fail("above av_alpha (the switch's ceiling)", "<= av_alpha");
     read_number(m, "conductivity", p->conductivity, at_least(0));
     read_flag(m, "chi", p->chi);
@@ -107,7 +107,7 @@ class Gas : public MethodOf<Gas> {
     s.H_fixed = r.support;
     s.kfac = support_over_h(c.kernel.kind);
     s.alpha = g.av_alpha;
-    s.alpha_min = g.alpha_min();
+    s.alpha_min = g.av_alpha_min;
     s.beta = g.av_beta;
     s.conductivity = g.conductivity;
     s.av_switch = g.av_switch == GasAvSwitch::None             ? GasSwitch::None

@@ -3,8 +3,6 @@
 
 #include "methods/method.hpp"
 
-#include <optional>
-
 namespace hybridsph {
 
 enum class GasFlavour { Classical, Hybrid };  ///< which reading of the gas equations
@@ -18,15 +16,12 @@ struct GasParams : MethodParams {
   /// Adaptive h: the largest support radius, in units of the largest initial one (the
   /// neighbour lists' radius and cell size are sized for it).
   double h_max_factor = 2.0;
-  double av_alpha = 1.0;               ///< alpha (no switch) or alpha_max (switch)
-  std::optional<double> av_alpha_min;  ///< the switch's floor (default 0.1 MM, 0 CD)
-  double av_beta = 2.0;                ///< v_sig = alpha c + beta |w|
+  double av_alpha = 1.0;      ///< alpha (no switch) or alpha_max (switch)
+  double av_alpha_min = 0.1;  ///< the switch's floor
+  double av_beta = 2.0;       ///< v_sig = alpha c + beta |w|
   GasAvSwitch av_switch = GasAvSwitch::None;
   double conductivity = 1.0;  ///< artificial conductivity coefficient alpha_u (0: off)
   bool chi = true;            ///< flavour hybrid: the viscosity times chi_ij of eq. (21)
-  double alpha_min() const {
-    return av_alpha_min.value_or(av_switch == GasAvSwitch::CullenDehnen ? 0.0 : 0.1);
-  }
   std::vector<std::pair<std::string, ParamValue>> entries() const override {
     const char* sw = av_switch == GasAvSwitch::None             ? "none"
                      : av_switch == GasAvSwitch::MorrisMonaghan ? "morris_monaghan"
@@ -36,7 +31,7 @@ struct GasParams : MethodParams {
             {"smoothing", std::string(smoothing == GasSmoothing::Adaptive ? "adaptive" : "fixed")},
             {"h_max_factor", h_max_factor},
             {"av_alpha", av_alpha},
-            {"av_alpha_min", alpha_min()},
+            {"av_alpha_min", av_alpha_min},
             {"av_beta", av_beta},
             {"av_switch", std::string(sw)},
             {"conductivity", conductivity},

@@ -321,13 +321,16 @@ class GasDensity : public Phase<D> {
 /// (Monaghan 1997; at rest cfl h / c), and cfl sqrt(h_i / |a_i|), MIN over particles and ranks.
 ///
 /// Two passes. The stepper integrates with symplectic Euler (v_n+1 = v_n + dt a_n, x_n+1 =
-/// x_n + dt v_n+1, u_n+1 = u_n + dt du_n): the drift moves the particles with v_n+1, so the
-/// compression work of the energy equation is evaluated with the same velocities, v + dt a
-/// (pass 2, after the accelerations of pass 1 are sent to the ghosts). Then u follows the
-/// density change of the step in phase; with du from v_n it lags by one kick, which feeds
-/// energy into the acoustic modes (measured: round-off noise in a uniform state at rest grew
-/// eightfold per 0.01 time units at 3600 particles once the viscosity switch had turned
-/// alpha off). Total energy is then conserved up to -dt^2 m |a|^2 / 2 per particle per step.
+/// x_n + dt v_n+1, u_n+1 = u_n + dt du_n). The energy equation is evaluated with the
+/// time-centred velocities v + dt a / 2 (pass 2, after the accelerations of pass 1 are sent to
+/// the ghosts): the kinetic energy a kick adds is exactly m dt a . (v + dt a / 2), so the total
+/// energy sum m (v^2/2 + u) is conserved to round-off by every step (measured: 5e-14 on the
+/// Sedov blast; with du from v_n, the textbook pairing, -10.6 % there at cfl 0.25, first order
+/// in dt). Measured trade-off: u then lags the drift's density change by half a kick, and where
+/// the viscosity switch lets alpha fall to 0 round-off acoustic noise in a uniform state grows
+/// (Sod, 3600 particles: error 7e-4 in the undisturbed left state with a floor of 0); with du
+/// from v_n it grew eightfold per 0.01 time units, with v_n+1 not at all but energy is lost at
+/// first order. Hence the switches' floor alpha_min = 0.1 by default.
 template <int D>
 class GasForces : public Phase<D> {
  public:
@@ -380,15 +383,15 @@ class GasForces : public Phase<D> {
     for (std::size_t i = 0; i < p.n_local; ++i) {
       if (p.kind[i] != Kind::Fluid) continue;
       const Particle self = particle(p, i);
-      const Vec<D> vi_end = p.v[i] + dt * p.a[i];
+      const Vec<D> vi_end = p.v[i] + 0.5 * dt * p.a[i];
       double du = 0.0;
       for_each_gas_pair(
           p, ctx.neighbours, s_.mirrors, i, reach, pos, vel,
           [&](std::uint32_t j, const Vec<D>& y, const Vec<D>& vj, const Vec<D>& flip) {
             const Pair pr = pair(p, self, j, y, vj);
             if (!pr.valid) return;
-            // An image's end-of-step velocity: the image of v + dt a.
-            const Vec<D> vj_end = vj + dt * flip.cwiseProduct(p.a[j]);
+            // An image's time-centred velocity: the image of v + dt a / 2.
+            const Vec<D> vj_end = vj + 0.5 * dt * flip.cwiseProduct(p.a[j]);
             const double w_end = (vi_end - vj_end).dot(pr.xij) / pr.r;
             du += p.m[j] * pr.Pi * self.A * pr.Fi * w_end;
             // Price (2008): driven by the pressure jump (zero in pressure equilibrium, so a
