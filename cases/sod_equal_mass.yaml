@@ -23,7 +23,7 @@
 #
 # Kernel: cubic spline, adaptive smoothing lengths H_i = 2.4 (m_i / rho_i) (Price's eta = 1.2,
 # h = H / 2), with the grad-h terms; constant alpha = 1, beta = 2 (no switch: on this tube the
-# Cullen & Dehnen and Morris & Monaghan switches measured 15-20 % higher L1, docs/method.md)
+# Cullen & Dehnen and Morris & Monaghan switches measured 15-30 % higher L1, docs/method.md)
 # and Price's (2008) conductivity.
 name: sod_equal_mass
 dimension: 1
