@@ -5,7 +5,11 @@
 #include "hybridsph/case.hpp"
 
 #include "config/reader.hpp"
+#include "geometry/lattice.hpp"
+#include "geometry/particle_import.hpp"
+#include "geometry/shapes.hpp"
 #include "hybridsph/io/fields.hpp"
+#include "hybridsph/scene.hpp"
 #include "methods/registry.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -27,9 +31,9 @@ using namespace config;
 
 // --- the sections of a case file --------------------------------------------------------------
 
-const Names kTopKeys{"name",   "dimension", "domain",  "periodic",     "resolution",
-                     "kernel", "fluid",     "walls",   "material",     "method",
-                     "time",   "output",    "effects", "decomposition"};
+const Names kTopKeys{"name",   "dimension", "domain", "periodic",  "resolution",
+                     "kernel", "fluid",     "walls",  "obstacles", "material",
+                     "method", "time",      "output", "effects",   "decomposition"};
 
 // Ranges of the physical inputs: wide enough for any liquid or gas case in SI units, narrow
 // enough that no product the solver forms (rho0 c0^2, m v^2, cells per axis, ...) leaves the
@@ -126,78 +130,440 @@ void read_method(const Value& v, Case& c) {
   c.method.params = c.method.room->read(m);
 }
 
+// --- shapes (fluid blocks and obstacles) -------------------------------------------------------
+
+const Names kShapeKeys{"box", "sphere", "circle", "cylinder", "half_space", "polygon"};
+const Names kBooleanKeys{"minus", "intersect"};
+const Names kBlockKeys{"velocity", "dx", "density", "pressure", "mass", "initial"};
+const Range kLengthRange = between(0, true, 1e12, false);  // radii, lengths (m)
+
+Names concat(Names a, const Names& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::string point_text(const Real3& x, int dimension) {
+  std::string s = "(";
+  for (int a = 0; a < dimension; ++a) s += (a ? ", " : "") + number_text(x[a]);
+  return s + ")";
+}
+
+/// One shape key's value: the shape, read and checked.
+geometry::ShapePtr read_one_shape(const std::string& kind, const Value& v, int dim,
+                                  std::optional<BoxEntry>* box_entry) {
+  const std::string vec = "a list of " + std::to_string(dim) + " numbers";
+  if (kind == "box") {
+    BoxEntry b = read_box(v, dim);
+    if (box_entry) *box_entry = b;
+    return geometry::make_box(dim, b.box);
+  }
+  if (kind == "sphere" || kind == "circle") {
+    if (kind == "circle" && dim != 2)
+      v.fail("a circle is a 2D shape" + dimension_note(dim),
+             dim == 3 ? "sphere (or cylinder) in 3D" : "sphere in 1D (an interval)");
+    Map m(v, Names{"centre", "radius"});
+    const Real3 centre = m.need("centre", vec).vector(dim, kCoordinateRange);
+    const double r = sane_number(m.need("radius", "a number > 0"), above(0), kLengthRange);
+    return geometry::make_sphere(dim, centre, r);
+  }
+  if (kind == "cylinder") {
+    if (dim != 3)
+      v.fail("a cylinder is a 3D shape" + dimension_note(dim),
+             dim == 2 ? "circle (a cylinder's cross-section) in 2D" : "box in 1D");
+    Map m(v, Names{"axis", "centre", "radius", "length"});
+    const int axis =
+        m.need("axis", "x, y or z")
+            .choice(std::vector<std::pair<std::string, int>>{{"x", 0}, {"y", 1}, {"z", 2}});
+    const Real3 centre = m.need("centre", vec).vector(dim, kCoordinateRange);
+    const double r = sane_number(m.need("radius", "a number > 0"), above(0), kLengthRange);
+    const double length = sane_number(m.need("length", "a number > 0"), above(0), kLengthRange);
+    return geometry::make_cylinder(axis, centre, r, length);
+  }
+  if (kind == "half_space") {
+    Map m(v, Names{"point", "normal"});
+    const Real3 point = m.need("point", vec).vector(dim, kCoordinateRange);
+    const Value nv = m.need("normal", vec + " (pointing out of the region)");
+    const Real3 normal = nv.vector(dim, between(-1e12, true, 1e12, true));
+    double n2 = 0;
+    for (int a = 0; a < dim; ++a) n2 += normal[a] * normal[a];
+    if (!(n2 > 1e-200)) nv.fail("the normal is the zero vector", "a nonzero vector");
+    return geometry::make_half_space(dim, point, normal);
+  }
+  // polygon
+  if (dim != 2)
+    v.fail("a polygon is a 2D shape" + dimension_note(dim),
+           dim == 3 ? "box, sphere, cylinder or half_space in 3D" : "box in 1D");
+  Map m(v, Names{"points"});
+  const std::string expected = "a list of at least 3 points [x, y], in order around the polygon";
+  const Value pv = m.need("points", expected);
+  std::vector<std::array<double, 2>> points;
+  for (const Value& p : pv.list(expected)) {
+    const Real3 x = p.vector(2, kCoordinateRange);
+    points.push_back({x[0], x[1]});
+  }
+  const std::string problem = geometry::polygon_problem(points);
+  if (!problem.empty()) pv.fail(problem, expected + ", edges that do not cross");
+  return geometry::make_polygon(points);
+}
+
+/// The shape a map names: exactly one of the shape keys, then its `intersect` and `minus`
+/// lists (each item a shape map of its own). `what` names the owner in messages ("block",
+/// "obstacle"). `primary` receives the shape key's value, `box_entry` the box as read (a box).
+geometry::ShapePtr read_shape(const Map& m, const Value& self, int dim, const std::string& what,
+                              std::optional<Value>* primary, std::optional<BoxEntry>* box_entry,
+                              std::string* kind_out);
+
+geometry::ShapePtr read_shape_item(const Value& v, int dim) {
+  Map m(v, "a map with one shape key (" + join(kShapeKeys) + ")");
+  m.check_keys(concat(kShapeKeys, kBooleanKeys));
+  return read_shape(m, v, dim, "shape", nullptr, nullptr, nullptr);
+}
+
+geometry::ShapePtr read_shape(const Map& m, const Value& self, int dim, const std::string& what,
+                              std::optional<Value>* primary, std::optional<BoxEntry>* box_entry,
+                              std::string* kind_out) {
+  std::optional<Value> first;
+  std::string kind;
+  for (const auto& k : kShapeKeys)
+    if (auto x = m.get(k)) {
+      if (first)
+        x->fail("a second shape (" + kind + " given on line " + std::to_string(first->line()) + ")",
+                "one shape per " + what + " (combine shapes with minus and intersect)");
+      first = x;
+      kind = k;
+    }
+  if (!first) return nullptr;
+  geometry::ShapePtr shape = read_one_shape(kind, *first, dim, box_entry);
+  const std::string expected =
+      "a list of shapes, each a map with one key among " + join(kShapeKeys);
+  if (auto x = m.get("intersect"))
+    for (const Value& item : x->list(expected))
+      shape = geometry::make_intersection(shape, read_shape_item(item, dim));
+  if (auto x = m.get("minus"))
+    for (const Value& item : x->list(expected))
+      shape = geometry::make_difference(shape, read_shape_item(item, dim));
+  if (primary) *primary = first;
+  if (kind_out) *kind_out = kind;
+  (void)self;
+  return shape;
+}
+
+/// A fluid block's `file:` entry: the particles it names.
+std::shared_ptr<const ImportedParticles> read_file_entry(const Value& v, const Case& c) {
+  Map m(v, Names{"path", "format", "positions", "velocities"});
+  const Value pv = m.need("path", "the path of a CSV or HDF5 file");
+  std::string path = pv.text("the path of a CSV or HDF5 file");
+  // A relative path is relative to the case file's folder.
+  std::filesystem::path p(path);
+  if (p.is_relative()) {
+    const auto folder = std::filesystem::path(c.source).parent_path();
+    if (!folder.empty()) p = folder / p;
+  }
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return std::tolower(ch); });
+  enum class Format { Csv, Hdf5 };
+  std::optional<Format> format;
+  if (ext == ".csv" || ext == ".txt") format = Format::Csv;
+  if (ext == ".h5" || ext == ".hdf5") format = Format::Hdf5;
+  if (auto f = m.get("format"))
+    format = f->choice(
+        std::vector<std::pair<std::string, Format>>{{"csv", Format::Csv}, {"hdf5", Format::Hdf5}});
+  if (!format)
+    pv.fail("cannot tell the format of '" + clip(path) + "' from its extension",
+            "a .csv, .h5 or .hdf5 file, or format: csv | hdf5");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec))
+    pv.fail("cannot read '" + clip(p.string()) + "': no such file",
+            "the path of a readable particle file (relative to the case file's folder)");
+  std::string positions = "fluid/position", velocities;
+  if (auto x = m.get("positions")) {
+    if (*format != Format::Hdf5)
+      x->fail("positions names an HDF5 dataset",
+              "no positions key for a CSV file (its columns are x, y[, z][, vx, vy[, vz]])");
+    positions = x->text("an HDF5 dataset path");
+  }
+  if (auto x = m.get("velocities")) {
+    if (*format != Format::Hdf5)
+      x->fail("velocities names an HDF5 dataset",
+              "no velocities key for a CSV file (its columns are x, y[, z][, vx, vy[, vz]])");
+    velocities = x->text("an HDF5 dataset path");
+  }
+  try {
+    auto out = std::make_shared<ImportedParticles>(
+        *format == Format::Csv
+            ? geometry::read_csv_particles(p.string(), c.dimension)
+            : geometry::read_hdf5_particles(p.string(), c.dimension, positions, velocities));
+    for (std::size_t i = 0; i < out->x.size(); ++i) {
+      for (int a = 0; a < c.dimension; ++a)
+        if (!kCoordinateRange.contains(out->x[i][a]) || out->x[i][a] < c.domain.lo[a] ||
+            out->x[i][a] > c.domain.hi[a])
+          v.fail("particle " + std::to_string(i) + " at " + point_text(out->x[i], c.dimension) +
+                     " lies outside the domain",
+                 "particles inside the domain " + box_text(c.domain, c.dimension));
+      if (out->has_velocity)
+        for (int a = 0; a < c.dimension; ++a)
+          if (!kVelocityRange.contains(out->v[i][a]))
+            v.fail("particle " + std::to_string(i) + " moves faster than light",
+                   "velocities " + kVelocityRange.text());
+    }
+    return out;
+  } catch (const geometry::ImportError& e) {
+    pv.fail(e.what(), "a CSV file of rows x, y[, z][, vx, vy[, vz]] or an HDF5 file with an N x " +
+                          std::to_string(c.dimension) + " positions dataset");
+  }
+}
+
+/// Checks that a shape lies inside the domain, where it is bounded.
+void check_inside_domain(const geometry::Shape& shape, const Value& where, const std::string& kind,
+                         const Case& c) {
+  const Box b = shape.bounds();
+  for (int a = 0; a < c.dimension; ++a) {
+    const double tol = 1e-9 * (c.domain.hi[a] - c.domain.lo[a]);
+    const std::string axis(1, kAxes[a]);
+    if (b.lo[a] > -geometry::kUnbounded && b.lo[a] < c.domain.lo[a] - tol)
+      where.fail("the " + kind + " reaches " + axis + " = " + number_text(b.lo[a]) +
+                     ", outside the domain (lo[" + std::to_string(a) +
+                     "] = " + number_text(c.domain.lo[a]) + ")",
+                 "a shape inside the domain " + box_text(c.domain, c.dimension) +
+                     " (cut it with intersect)");
+    if (b.hi[a] < geometry::kUnbounded && b.hi[a] > c.domain.hi[a] + tol)
+      where.fail("the " + kind + " reaches " + axis + " = " + number_text(b.hi[a]) +
+                     ", outside the domain (hi[" + std::to_string(a) +
+                     "] = " + number_text(c.domain.hi[a]) + ")",
+                 "a shape inside the domain " + box_text(c.domain, c.dimension) +
+                     " (cut it with intersect)");
+  }
+}
+
+/// Whether some site of the lattice of spacing dx lies strictly inside both shapes (their
+/// particles would sit on top of each other); a grid of at most ~4e6 points over the common
+/// bounding box when the lattice would be larger.
+bool shapes_overlap(const geometry::Shape& a, const geometry::Shape& b, const Case& c, double dx) {
+  const int dim = c.dimension;
+  const Box both =
+      geometry::intersect(geometry::intersect(a.bounds(), b.bounds(), dim), c.domain, dim);
+  const double tol = 1e-9 * dx;
+  for (int k = 0; k < dim; ++k)
+    if (!(both.hi[k] > both.lo[k] + tol)) return false;
+  bool found = false;
+  if (geometry::sites_in(dim, both, dx) <= 4e6) {
+    const auto L = geometry::lattice_cell(dim, fluid_lattice(c), dx);
+    Real3 origin = c.domain.lo;
+    for (int k = 0; k < dim; ++k) origin[k] += L.inset;
+    geometry::for_each_site(dim, L, origin, both, tol, [&](const Real3& x) {
+      found = found || (a.distance(x) < -tol && b.distance(x) < -tol);
+    });
+    return found;
+  }
+  const int n = static_cast<int>(std::ceil(std::pow(4e6, 1.0 / dim)));
+  std::array<int, 3> count{1, 1, 1};
+  for (int k = 0; k < dim; ++k) count[k] = n;
+  Real3 x{0, 0, 0};
+  for (int z = 0; z < count[2] && !found; ++z)
+    for (int y = 0; y < count[1] && !found; ++y)
+      for (int i = 0; i < count[0] && !found; ++i) {
+        const std::array<int, 3> idx{i, y, z};
+        for (int k = 0; k < dim; ++k)
+          x[k] = both.lo[k] + (idx[k] + 0.5) * (both.hi[k] - both.lo[k]) / n;
+        found = a.distance(x) < -tol && b.distance(x) < -tol;
+      }
+  return found;
+}
+
+/// The number of the scene lattice's sites in a block (domain faces kept at the inset), when
+/// the enumeration is small (else the volume's estimate).
+double lattice_count(const FluidBlock& block, const Case& c, double dx) {
+  const int dim = c.dimension;
+  const auto L = geometry::lattice_cell(dim, fluid_lattice(c), dx);
+  Box region = c.domain;
+  Real3 origin = c.domain.lo;
+  for (int k = 0; k < dim; ++k) {
+    origin[k] += L.inset;
+    region.lo[k] += L.inset;
+    region.hi[k] -= L.inset;
+  }
+  region = geometry::intersect(region, block.box, dim);
+  if (geometry::sites_in(dim, region, dx) > 4e6) return block.volume / std::pow(dx, dim);
+  const double tol = 1e-9 * dx;
+  double n = 0;
+  geometry::for_each_site(dim, L, origin, region, tol, [&](const Real3& x) {
+    if (block.shape->distance(x) <= tol) ++n;
+  });
+  return n;
+}
+
 void read_fluid(const Value& v, Case& c) {
   const int dim = c.dimension;
-  auto blocks = v.list("a list of fluid blocks, each a map with at least box: {lo: ..., hi: ...}");
+  auto blocks =
+      v.list("a list of fluid blocks, each a map with a shape (box: {lo: ..., hi: ...}, " +
+             join(Names(kShapeKeys.begin() + 1, kShapeKeys.end())) + ") or a file");
   if (blocks.empty()) v.fail("the scene is empty (no fluid block)", "at least one fluid block");
   double total = 0;
+  std::vector<Value> block_values;
   for (const Value& b : blocks) {
-    Map m(b, Names{"box", "velocity", "dx", "density", "pressure", "mass"});
+    Map m(b, "a map with a shape and the block's settings");
+    m.check_keys(concat(concat(concat(kShapeKeys, Names{"file"}), kBooleanKeys), kBlockKeys));
     FluidBlock block;
-    Value box_value = m.need("box", "a map {lo: [...], hi: [...]}");
-    BoxEntry box = read_box(box_value, dim);
-    block.box = box.box;
+    std::optional<Value> primary;
+    std::optional<BoxEntry> box;
+    std::string kind;
+    geometry::ShapePtr shape = read_shape(m, b, dim, "block", &primary, &box, &kind);
+    const auto file = m.get("file");
+    if (file && shape)
+      file->fail("a file as well as a shape (" + kind + " given on line " +
+                     std::to_string(primary->line()) + ")",
+                 "either a shape or a file per block");
+    if (!file && !shape)
+      m.need("box", "a map {lo: [...], hi: [...]}, another shape (" +
+                        join(Names(kShapeKeys.begin() + 1, kShapeKeys.end())) + ") or a file");
     if (auto x = m.get("velocity")) block.velocity = x->vector(dim, kVelocityRange);
     if (auto x = m.get("dx")) block.dx = sane_number(*x, above(0), kSpacingRange);
     if (auto x = m.get("density")) block.density = sane_number(*x, above(0), kDensityRange);
     if (auto x = m.get("pressure"))
       block.pressure = x->number(c.method.room->compressible() ? above(0) : kAnyReal);
     if (auto x = m.get("mass")) block.mass = sane_number(*x, above(0), kMassRange);
-
-    // Inside the domain (a relative tolerance forgives rounding in the case file).
-    for (int a = 0; a < dim; ++a) {
-      double tol = 1e-9 * (c.domain.hi[a] - c.domain.lo[a]);
-      std::string axis = std::to_string(a);
-      if (block.box.lo[a] < c.domain.lo[a] - tol)
-        box.lo.fail("lo[" + axis + "] = " + number_text(block.box.lo[a]) +
-                        " lies outside the domain (lo[" + axis +
-                        "] = " + number_text(c.domain.lo[a]) + ")",
-                    "a box inside the domain " + box_text(c.domain, dim));
-      if (block.box.hi[a] > c.domain.hi[a] + tol)
-        box.hi.fail("hi[" + axis + "] = " + number_text(block.box.hi[a]) +
-                        " lies outside the domain (hi[" + axis +
-                        "] = " + number_text(c.domain.hi[a]) + ")",
-                    "a box inside the domain " + box_text(c.domain, dim));
+    if (auto x = m.get("initial")) {
+      block.initial = x->choice(std::vector<std::pair<std::string, InitialState>>{
+          {"uniform", InitialState::Uniform}, {"hydrostatic", InitialState::Hydrostatic}});
+      if (block.initial == InitialState::Hydrostatic) {
+        if (c.method.room->compressible())
+          x->fail("a hydrostatic start for method type " + c.method.type + " (a gas)",
+                  "initial: uniform with a pressure (a hydrostatic start is for liquids)");
+        if (auto p = m.get("pressure"))
+          p->fail(
+              "a pressure as well as initial: hydrostatic (line " + std::to_string(x->line()) + ")",
+              "either a pressure or initial: hydrostatic");
+        if (auto p = m.get("mass"))
+          p->fail("a mass as well as initial: hydrostatic (line " + std::to_string(x->line()) +
+                      "): the start sets each particle's mass from its density",
+                  "either a mass or initial: hydrostatic");
+        if (!c.effects.gravity)
+          x->fail("a hydrostatic start without gravity",
+                  "effects.gravity (the rest pressure is density g depth)");
+      }
     }
-    // At least one particle at the block's spacing.
-    double dx = block.dx.value_or(c.dx);
-    double count = 1;
-    for (int a = 0; a < dim; ++a) {
-      double width = block.box.hi[a] - block.box.lo[a];
-      double n = std::floor(width / dx + 1e-9);
-      if (n < 1)
-        box_value.fail("the block holds no particle: its width " + number_text(width) + " along " +
+    const double dx = block.dx.value_or(c.dx);
+    const Value where = primary ? *primary : *file;
+
+    if (file) {
+      if (auto x = m.get("minus"))
+        x->fail("minus applies to shapes, not to a file's particles", "minus with a shape");
+      if (auto x = m.get("intersect"))
+        x->fail("intersect applies to shapes, not to a file's particles", "intersect with a shape");
+      block.particles = read_file_entry(*file, c);
+      if (block.particles->has_velocity && m.get("velocity"))
+        m.get("velocity")
+            ->fail("a block velocity as well as the file's velocities",
+                   "either velocity or a file with velocities");
+      const double n = static_cast<double>(block.particles->x.size());
+      block.volume = n * std::pow(dx, dim);
+      block.box = Box{c.domain.hi, c.domain.lo};
+      for (const auto& x : block.particles->x)
+        for (int a = 0; a < dim; ++a)
+          block.box.lo[a] = std::min(block.box.lo[a], x[a]),
+          block.box.hi[a] = std::max(block.box.hi[a], x[a]);
+      total += n;
+    } else {
+      block.shape = shape;
+      if (box) {  // inside the domain (a relative tolerance forgives rounding in the case file)
+        for (int a = 0; a < dim; ++a) {
+          double tol = 1e-9 * (c.domain.hi[a] - c.domain.lo[a]);
+          std::string axis = std::to_string(a);
+          if (box->box.lo[a] < c.domain.lo[a] - tol)
+            box->lo.fail("lo[" + axis + "] = " + number_text(box->box.lo[a]) +
+                             " lies outside the domain (lo[" + axis +
+                             "] = " + number_text(c.domain.lo[a]) + ")",
+                         "a box inside the domain " + box_text(c.domain, dim));
+          if (box->box.hi[a] > c.domain.hi[a] + tol)
+            box->hi.fail("hi[" + axis + "] = " + number_text(box->box.hi[a]) +
+                             " lies outside the domain (hi[" + axis +
+                             "] = " + number_text(c.domain.hi[a]) + ")",
+                         "a box inside the domain " + box_text(c.domain, dim));
+        }
+        // At least one particle at the block's spacing.
+        for (int a = 0; a < dim; ++a) {
+          double width = box->box.hi[a] - box->box.lo[a];
+          if (std::floor(width / dx + 1e-9) < 1)
+            where.fail("the block holds no particle: its width " + number_text(width) + " along " +
                            kAxes[a] + " is less than its spacing dx = " + number_text(dx),
                        "a box at least one spacing wide on every axis");
-      count *= n;
+        }
+      } else {
+        check_inside_domain(*shape, where, kind, c);
+      }
+      block.box = geometry::intersect(shape->bounds(), c.domain, dim);
+      const geometry::Volume vol = geometry::volume(*shape, c.domain);
+      block.volume = vol.value;
+      block.volume_exact = vol.exact;
+      const double estimate = block.volume / std::pow(dx, dim);
+      if (estimate > 1e12)
+        where.fail("the block would hold " + number_text(estimate) +
+                       " particles at dx = " + number_text(dx),
+                   "at most 1e12 particles per block (a larger dx)");
+      if (lattice_count(block, c, dx) < 1)
+        where.fail("the block holds no particle: no site of the scene's lattice (dx = " +
+                       number_text(dx) + ") lies inside its " + kind,
+                   "a shape at least about one spacing wide on every axis");
+      total += estimate;
     }
-    if (count > 1e12)
-      box_value.fail(
-          "the block would hold " + number_text(count) + " particles at dx = " + number_text(dx),
-          "at most 1e12 particles per block (a larger dx)");
-    total += count;
     if (total > kMaxParticles)
-      box_value.fail("the fluid blocks would hold " + number_text(total) + " particles",
-                     "at most 1e12 particles in all (a larger dx)");
+      where.fail("the fluid blocks would hold " + number_text(total) + " particles",
+                 "at most 1e12 particles in all (a larger dx)");
     // Blocks must not overlap: their particles would sit on top of each other.
     for (std::size_t k = 0; k < c.fluid.size(); ++k) {
-      const Box& other = c.fluid[k].box;
-      bool overlap = true;
-      for (int a = 0; a < dim; ++a) {
-        const double tol = 1e-9 * (c.domain.hi[a] - c.domain.lo[a]);
-        overlap =
-            overlap && block.box.lo[a] < other.hi[a] - tol && other.lo[a] < block.box.hi[a] - tol;
+      const FluidBlock& other = c.fluid[k];
+      bool overlap = false;
+      const bool both_boxes = box && other.shape && other.shape->as_box() && shape->as_box();
+      if (both_boxes) {
+        overlap = true;
+        for (int a = 0; a < dim; ++a) {
+          const double tol = 1e-9 * (c.domain.hi[a] - c.domain.lo[a]);
+          overlap = overlap && block.box.lo[a] < other.box.hi[a] - tol &&
+                    other.box.lo[a] < block.box.hi[a] - tol;
+        }
+      } else if (block.shape && other.shape) {
+        overlap = shapes_overlap(*block.shape, *other.shape, c, dx);
+      } else if (block.particles || other.particles) {
+        const FluidBlock& points = block.particles ? block : other;
+        const FluidBlock& region = block.particles ? other : block;
+        if (region.shape)
+          for (const auto& x : points.particles->x)
+            overlap = overlap || region.shape->distance(x) < -1e-9 * dx;
       }
       if (overlap)
-        box_value.fail("this block " + box_text(block.box, dim) + " overlaps fluid[" +
-                           std::to_string(k) + "] " + box_text(other, dim),
-                       "fluid blocks that do not overlap (their particles would sit on top of "
-                       "each other)");
+        where.fail("this block " + box_text(block.box, dim) + " overlaps fluid[" +
+                       std::to_string(k) + "] " + box_text(other.box, dim),
+                   "fluid blocks that do not overlap (their particles would sit on top of "
+                   "each other)");
     }
     c.fluid.push_back(block);
   }
 }
 
+void read_obstacles(const Value& v, Case& c) {
+  const int dim = c.dimension;
+  const std::string expected =
+      "a list of obstacles, each a map with one shape key among " + join(kShapeKeys);
+  for (const Value& item : v.list(expected)) {
+    Map m(item, "a map with one shape key (" + join(kShapeKeys) + ")");
+    m.check_keys(concat(kShapeKeys, kBooleanKeys));
+    std::optional<Value> primary;
+    std::string kind;
+    geometry::ShapePtr shape = read_shape(m, item, dim, "obstacle", &primary, nullptr, &kind);
+    if (!shape)
+      item.fail("the obstacle names no shape", "a map with one key among " + join(kShapeKeys));
+    Obstacle o;
+    o.shape = shape;
+    o.box = geometry::intersect(shape->bounds(), c.domain, dim);
+    o.volume = geometry::volume(*shape, c.domain).value;
+    if (!(o.volume > 0))
+      primary->fail("the " + kind + " lies outside the domain " + box_text(c.domain, dim),
+                    "an obstacle inside the domain");
+    c.obstacles.push_back(o);
+  }
+  c.walls.obstacles = !c.obstacles.empty();
+}
 void read_walls(const Value& v, Case& c) {
   Map m(v, Names{"sides", "layers"});
   Names sides;
@@ -327,9 +693,10 @@ Case read_case(const YAML::Node& root, Reader& reader) {
     if (auto x = mm.get("viscosity")) c.material.viscosity = x->number(at_least(0));
   }
   read_method(m.need("method", "a map with key type (" + either(method_names()) + ")"), c);
+  if (auto e = m.get("effects")) read_effects(*e, c);  // before fluid: a hydrostatic start needs g
+  if (auto o = m.get("obstacles")) read_obstacles(*o, c);
   read_fluid(m.need("fluid", "a list of fluid blocks"), c);
   if (auto w = m.get("walls")) read_walls(*w, c);
-  if (auto e = m.get("effects")) read_effects(*e, c);
   if (auto d = m.get("decomposition")) {
     Map dm(*d, Names{"type", "imbalance"});
     if (auto t = dm.get("type"))

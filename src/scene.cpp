@@ -1,5 +1,7 @@
 #include "hybridsph/scene.hpp"
 
+#include "geometry/lattice.hpp"
+#include "geometry/shapes.hpp"
 #include "hybridsph/kernel.hpp"
 #include "methods/method.hpp"
 
@@ -12,42 +14,19 @@ namespace hybridsph {
 
 namespace {
 
-/// A lattice of number density 1 / dx^D as a conventional cell (edges `cell`) with a basis
-/// (fractions of the cell), and its nearest-neighbour distance.
-struct LatticeCell {
-  Real3 cell{1, 1, 1};
-  std::vector<Real3> basis;
-  double nearest = 1.0;
-};
-
-LatticeCell lattice_cell(int dim, LatticeKind kind, double dx) {
-  LatticeCell L;
-  if (kind == LatticeKind::Cubic || dim == 1) {
-    L.cell = {dx, dx, dx};
-    L.basis = {{0, 0, 0}};
-    L.nearest = dx;
-  } else if (dim == 2) {  // hexagonal: area sqrt(3)/2 a^2 per particle
-    const double a = dx * std::sqrt(2.0 / std::sqrt(3.0));
-    L.cell = {a, std::sqrt(3.0) * a, dx};
-    L.basis = {{0, 0, 0}, {0.5, 0.5, 0}};
-    L.nearest = a;
-  } else {  // FCC: 4 particles per cubic cell of edge 4^(1/3) dx
-    const double c = std::cbrt(4.0) * dx;
-    L.cell = {c, c, c};
-    L.basis = {{0, 0, 0}, {0, 0.5, 0.5}, {0.5, 0, 0.5}, {0.5, 0.5, 0}};
-    L.nearest = c / std::sqrt(2.0);
-  }
-  return L;
-}
+using geometry::lattice_cell;
+using geometry::LatticeCell;
 
 /// Calls fn(point) for the sites of the lattice that fill the box [lo, hi]: the first site
 /// sits `nearest - dx/2` inside each face, so that it is one nearest distance away from a
-/// boundary particle dx/2 outside the face (for the cubic lattice: the cell centres).
+/// boundary particle dx/2 outside the face (for the cubic lattice: the cell centres). Used for
+/// the side walls, whose grown box starts a whole number of cells before the domain: the same
+/// sites as the scene's lattice anchored at the domain.
 template <class F>
 void for_each_lattice(int dim, LatticeKind kind, const Real3& lo, const Real3& hi, double dx,
                       F&& fn) {
   const LatticeCell L = lattice_cell(dim, kind, dx);
-  const double inset = L.nearest - 0.5 * dx;
+  const double inset = L.inset;
   std::array<std::int64_t, 3> n{1, 1, 1};  // 64-bit: a fine 1D tube exceeds 2^31 sites
   for (int k = 0; k < dim; ++k)
     n[k] = std::max<std::int64_t>(
@@ -147,6 +126,96 @@ double lattice_neighbours(int dim, LatticeKind lattice, double support_over_dx) 
   return static_cast<double>(lattice_offsets(dim, lattice, support_over_dx).size() - 1);
 }
 
+namespace {
+
+/// The rest pressure of the hydrostatic blocks (issue 10): p = density |g| (surface - height),
+/// heights along -g, the surface the highest point of the block's shape on the vertical line
+/// through the particle (geometry::column_top: the top of its column, so a tilted surface
+/// gives a tilted pressure field and an obstacle under water does not cut the column), or for
+/// imported particles the highest particle plus dx/2. A method with an equation of state
+/// (MethodRoom::rest_density) gets the density of that pressure, realised through the mass
+/// (summation density of a lattice of slowly varying mass gives the local mass over volume).
+struct Hydrostatic {
+  const Case& c;
+  Real3 up{0, 0, 0};
+  double g = 0.0;
+  std::optional<Resolved> numbers;  // c0 for the equation of state
+  std::vector<double> file_top;     // per block: imported particles' surface height
+
+  explicit Hydrostatic(const Case& cs) : c(cs) {
+    if (!c.effects.gravity) return;
+    for (int k = 0; k < c.dimension; ++k) g += (*c.effects.gravity)[k] * (*c.effects.gravity)[k];
+    g = std::sqrt(g);
+    if (g > 0)
+      for (int k = 0; k < c.dimension; ++k) up[k] = -(*c.effects.gravity)[k] / g;
+    file_top.assign(c.fluid.size(), 0.0);
+    for (std::size_t b = 0; b < c.fluid.size(); ++b) {
+      const auto& block = c.fluid[b];
+      if (!block.particles) continue;
+      double top = -1e300;
+      for (const auto& x : block.particles->x) top = std::max(top, height(x));
+      file_top[b] = top + 0.5 * block.dx.value_or(c.dx);
+    }
+  }
+  bool any() const {
+    if (!(g > 0)) return false;
+    for (const auto& block : c.fluid)
+      if (block.initial == InitialState::Hydrostatic) return true;
+    return false;
+  }
+  double height(const Real3& x) const {
+    double h = 0.0;
+    for (int k = 0; k < c.dimension; ++k) h += x[k] * up[k];
+    return h;
+  }
+  /// The rest pressure of block b at x (0 above its surface or off its columns).
+  double pressure(std::size_t b, const Real3& x) const {
+    const auto& block = c.fluid[b];
+    const double rho = block.density.value_or(c.material.rho0);
+    double top = 0.0;
+    if (block.particles) {
+      top = file_top[b];
+    } else {
+      const auto shape = block.shape ? block.shape : geometry::make_box(c.dimension, block.box);
+      const double dx = block.dx.value_or(c.dx);
+      const auto t = geometry::column_top(*shape, x, up, c.domain, dx);
+      if (!t) return 0.0;
+      top = *t;
+    }
+    return std::max(0.0, rho * g * (top - height(x)));
+  }
+  /// The density the method's equation of state gives for p, if the method has one.
+  std::optional<double> density(double p) {
+    if (!numbers) numbers = resolve_numbers(c);
+    return c.method.room->rest_density(c, *numbers, p);
+  }
+  /// The rest pressure a boundary particle at x continues: that of the first hydrostatic block
+  /// within a support radius of it, on the column through x moved into the block's box.
+  std::optional<double> wall_pressure(const Real3& x) const {
+    const double reach = c.kernel.support * c.dx * 1.5;
+    for (std::size_t b = 0; b < c.fluid.size(); ++b) {
+      const auto& block = c.fluid[b];
+      if (block.initial != InitialState::Hydrostatic) continue;
+      bool near = true;
+      for (int k = 0; k < c.dimension; ++k)
+        near = near && x[k] > block.box.lo[k] - reach && x[k] < block.box.hi[k] + reach;
+      if (!near) continue;
+      // Move x into the block's box (half a spacing inside its faces) across gravity only
+      // (keeps its height).
+      Real3 y = x;
+      const double half = 0.5 * block.dx.value_or(c.dx);
+      for (int k = 0; k < c.dimension; ++k)
+        if (std::abs(up[k]) < 1e-12)
+          y[k] = std::clamp(y[k], std::min(block.box.lo[k] + half, block.box.hi[k]),
+                            std::max(block.box.hi[k] - half, block.box.lo[k]));
+      return pressure(b, y);
+    }
+    return std::nullopt;
+  }
+};
+
+}  // namespace
+
 void generate_scene(const Case& c, const std::function<void(const SeedParticle&)>& emit) {
   const int dim = c.dimension;
   // The summation density of the rest lattice is rho * dx^D * sum W, which differs from rho by
@@ -158,14 +227,59 @@ void generate_scene(const Case& c, const std::function<void(const SeedParticle&)
     return rho * std::pow(dx, dim) /
            lattice_kernel_sum(dim, lattice, c.kernel.kind, support_over_dx);
   };
+  Hydrostatic hydro(c);
+  const bool hydrostatic = hydro.any();
+  std::vector<geometry::ShapePtr> shapes;  // each block's shape (a box block: its box)
+  for (const auto& block : c.fluid)
+    shapes.push_back(block.particles ? nullptr
+                     : block.shape   ? block.shape
+                                     : geometry::make_box(dim, block.box));
+  // Fluid: every block on the scene's lattice of its spacing, anchored at the domain's low
+  // corner (one lattice per spacing), so that blocks meet without gaps or overlaps; a site
+  // belongs to the first block holding it (touching blocks share their boundary's sites), keeps
+  // the lattice's inset from the domain's faces and from every obstacle.
   std::int64_t id = 0;
-  for (const auto& block : c.fluid) {
+  for (std::size_t b = 0; b < c.fluid.size(); ++b) {
+    const auto& block = c.fluid[b];
     const double dx = block.dx.value_or(c.dx);
     const double rho = block.density.value_or(c.material.rho0);
     const double mass = block.mass.value_or(lattice_mass(rho, dx));
-    for_each_lattice(dim, lattice, block.box.lo, block.box.hi, dx, [&](const Real3& x) {
-      emit(SeedParticle{x, block.velocity, mass, rho, block.pressure.value_or(0.0), id++,
+    const bool at_rest = hydrostatic && block.initial == InitialState::Hydrostatic;
+    auto seed = [&](const Real3& x, const Real3& v) {
+      if (!at_rest) {
+        emit(SeedParticle{x, v, mass, rho, block.pressure.value_or(0.0), id++, Kind::Fluid});
+        return;
+      }
+      const double p = hydro.pressure(b, x);
+      const auto r = hydro.density(p);
+      emit(SeedParticle{x, v, r ? lattice_mass(*r, dx) : mass, r.value_or(rho), p, id++,
                         Kind::Fluid});
+    };
+    if (block.particles) {  // imported: placed as read
+      const auto& P = *block.particles;
+      for (std::size_t i = 0; i < P.x.size(); ++i)
+        seed(P.x[i], P.has_velocity ? P.v[i] : block.velocity);
+      continue;
+    }
+    const LatticeCell L = lattice_cell(dim, lattice, dx);
+    const double tol = 1e-9 * dx;
+    Real3 origin = c.domain.lo;
+    Box region = c.domain;
+    for (int k = 0; k < dim; ++k) {
+      origin[k] += L.inset;
+      region.lo[k] += L.inset;
+      region.hi[k] -= L.inset;
+    }
+    region = geometry::intersect(region, block.box, dim);
+    const auto& shape = *shapes[b];
+    geometry::for_each_site(dim, L, origin, region, tol, [&](const Real3& x) {
+      if (shape.distance(x) > tol) return;
+      for (std::size_t e = 0; e < b; ++e)  // claimed by an earlier block of this lattice
+        if (shapes[e] && c.fluid[e].dx.value_or(c.dx) == dx && shapes[e]->distance(x) <= tol)
+          return;
+      for (const auto& o : c.obstacles)
+        if (o.shape->distance(x) < L.inset - tol) return;
+      seed(x, block.velocity);
     });
   }
   if (!c.walls.any()) return;
@@ -174,22 +288,57 @@ void generate_scene(const Case& c, const std::function<void(const SeedParticle&)
   // into the wall without a seam) on each walled side, minus the box itself. A wall as thick as
   // the support is a piece of rest lattice and gets the lattice mass; thinner walls get Akinci
   // et al. (2012)'s volume-weighted mass at start-up. For the hybrid method the wall is then
-  // frozen fluid: a particle next to it sees the bulk's neighbourhood (docs/method.md).
+  // frozen fluid: a particle next to it sees the bulk's neighbourhood (docs/method.md). Under a
+  // hydrostatic block of a method with an equation of state the walls continue the block's
+  // density (so that the fluid next to them sums its own).
   const LatticeCell cell = lattice_cell(dim, lattice, c.dx);
-  Real3 lo = c.domain.lo, hi = c.domain.hi;
-  for (int k = 0; k < dim; ++k) {
-    const double thick = std::ceil(wall_layers(c) * c.dx / cell.cell[k] - 1e-9) * cell.cell[k];
-    if (c.walls.sides[2 * k]) lo[k] -= thick;
-    if (c.walls.sides[2 * k + 1]) hi[k] += thick;
-  }
   const double wall_mass = lattice_mass(c.material.rho0, c.dx);
   std::int64_t wid = 0;
-  for_each_lattice(dim, lattice, lo, hi, c.dx, [&](const Real3& x) {
-    bool inside = true;
-    for (int k = 0; k < dim; ++k) inside = inside && x[k] > c.domain.lo[k] && x[k] < c.domain.hi[k];
-    if (inside) return;
+  auto wall = [&](const Real3& x) {
+    if (hydrostatic)
+      if (const auto p = hydro.wall_pressure(x))
+        if (const auto r = hydro.density(*p)) {
+          emit(SeedParticle{x, {0, 0, 0}, lattice_mass(*r, c.dx), *r, *p, wid++, Kind::Wall});
+          return;
+        }
     emit(SeedParticle{x, {0, 0, 0}, wall_mass, c.material.rho0, 0.0, wid++, Kind::Wall});
-  });
+  };
+  bool sides = false;
+  for (bool side : c.walls.sides) sides = sides || side;
+  if (sides) {
+    Real3 lo = c.domain.lo, hi = c.domain.hi;
+    for (int k = 0; k < dim; ++k) {
+      const double thick = std::ceil(wall_layers(c) * c.dx / cell.cell[k] - 1e-9) * cell.cell[k];
+      if (c.walls.sides[2 * k]) lo[k] -= thick;
+      if (c.walls.sides[2 * k + 1]) hi[k] += thick;
+    }
+    for_each_lattice(dim, lattice, lo, hi, c.dx, [&](const Real3& x) {
+      bool inside = true;
+      for (int k = 0; k < dim; ++k)
+        inside = inside && x[k] > c.domain.lo[k] && x[k] < c.domain.hi[k];
+      if (inside) return;
+      wall(x);
+    });
+  }
+  // Obstacles: the scene's lattice inside each obstacle's shape, to the walls' depth
+  // (wall_layers() spacings below its surface), inside the domain box; the same kind of
+  // particle as the side walls', so every method's wall handling applies to them.
+  const double depth = wall_layers(c) * c.dx;
+  const double tol = 1e-9 * c.dx;
+  Real3 origin = c.domain.lo;
+  for (int k = 0; k < dim; ++k) origin[k] += cell.inset;
+  for (std::size_t o = 0; o < c.obstacles.size(); ++o) {
+    const auto& shape = *c.obstacles[o].shape;
+    geometry::for_each_site(dim, cell, origin, c.obstacles[o].box, tol, [&](const Real3& x) {
+      for (int k = 0; k < dim; ++k)
+        if (!(x[k] > c.domain.lo[k] && x[k] < c.domain.hi[k])) return;  // a side wall's site
+      const double d = shape.distance(x);
+      if (d > tol || d < -depth) return;
+      for (std::size_t e = 0; e < o; ++e)
+        if (c.obstacles[e].shape->distance(x) <= tol) return;  // an earlier obstacle's
+      wall(x);
+    });
+  }
 }
 
 namespace {
@@ -206,16 +355,8 @@ bool walls_cover_support(const Case& c) {
   return wall_layers(c) >= full_support_layers(c);
 }
 
-Resolved resolve(const Case& c) {
+Resolved resolve_numbers(const Case& c) {
   Resolved r;
-  generate_scene(c, [&](const SeedParticle& s) {
-    if (s.kind == Kind::Fluid) {
-      ++r.n_fluid;
-      r.fluid_mass += s.mass;
-    } else {
-      ++r.n_wall;
-    }
-  });
   r.support = c.kernel.support * c.dx;
   r.smoothing = r.support / (c.kernel.kind == KernelKind::Quintic ? 3.0 : 2.0);
   r.expected_neighbours = lattice_neighbours(c.dimension, fluid_lattice(c), c.kernel.support);
@@ -225,6 +366,12 @@ Resolved resolve(const Case& c) {
   for (const auto& block : c.fluid) {
     double v2 = 0.0;
     for (double vk : block.velocity) v2 += vk * vk;
+    if (block.particles && block.particles->has_velocity)
+      for (const auto& v : block.particles->v) {
+        double w2 = 0.0;
+        for (double vk : v) w2 += vk * vk;
+        v2 = std::max(v2, w2);
+      }
     v0 = std::max(v0, std::sqrt(v2));
   }
   r.initial_speed = v0;
@@ -238,25 +385,39 @@ Resolved resolve(const Case& c) {
   return r;
 }
 
+Resolved resolve(const Case& c) {
+  Resolved r = resolve_numbers(c);
+  generate_scene(c, [&](const SeedParticle& s) {
+    if (s.kind == Kind::Fluid) {
+      ++r.n_fluid;
+      r.fluid_mass += s.mass;
+    } else {
+      ++r.n_wall;
+    }
+  });
+  return r;
+}
+
 double estimate_particles(const Case& c) {
   const int dim = c.dimension;
   double n = 0.0;
-  for (const auto& block : c.fluid) {
-    double count = 1.0;
-    for (int k = 0; k < dim; ++k)
-      count *= (block.box.hi[k] - block.box.lo[k]) / block.dx.value_or(c.dx);
-    n += count;
-  }
-  if (c.walls.any()) {  // the shell of walls around the domain box
+  for (const auto& block : c.fluid)  // the exact volume (or its quadrature) over dx^D
+    n += block.particles ? static_cast<double>(block.particles->x.size())
+                         : block.volume / std::pow(block.dx.value_or(c.dx), dim);
+  bool sides = false;
+  for (bool side : c.walls.sides) sides = sides || side;
+  if (sides) {  // the shell of walls around the domain box
     double inner = 1.0, outer = 1.0;
     for (int k = 0; k < dim; ++k) {
       const double length = c.domain.hi[k] - c.domain.lo[k];
-      const double grow = c.walls.layers * c.dx * (c.walls.sides[2 * k] + c.walls.sides[2 * k + 1]);
+      const double grow = wall_layers(c) * c.dx * (c.walls.sides[2 * k] + c.walls.sides[2 * k + 1]);
       inner *= length / c.dx;
       outer *= (length + grow) / c.dx;
     }
     n += outer - inner;
   }
+  for (const auto& o : c.obstacles)  // at most the obstacle's volume inside the domain
+    n += o.volume / std::pow(c.dx, dim);
   return n;
 }
 

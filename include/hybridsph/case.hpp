@@ -43,10 +43,35 @@ struct Box {
   Real3 hi{0, 0, 0};
 };
 
-/// A box filled with fluid particles on a lattice of spacing `dx` (the case's resolution.dx
-/// unless the block sets its own), each particle of mass density * dx^dim.
+namespace geometry {
+class Shape;  // src/geometry/shapes.hpp
+}
+
+/// Particles read from a file (a fluid block's `file:`), positions and optional velocities.
+struct ImportedParticles {
+  std::vector<Real3> x, v;
+  bool has_velocity = false;
+};
+
+/// How a fluid block starts: at its block pressure (`uniform`), or at rest under gravity
+/// (`hydrostatic`: p = density g (surface - height), and for a method with an equation of
+/// state the density that gives that pressure).
+enum class InitialState { Uniform, Hydrostatic };
+
+/// A region filled with fluid particles on the scene's lattice of spacing `dx` (the case's
+/// resolution.dx unless the block sets its own), or a set of particles read from a file.
 struct FluidBlock {
+  /// The box for a box block; the bounding box (clipped by the domain) of any other shape.
   Box box;
+  /// The shape (box, sphere, ..., with its minus/intersect parts); null: the box itself.
+  std::shared_ptr<const geometry::Shape> shape;
+  /// Imported particles (`file:`), placed as read; null for a shape.
+  std::shared_ptr<const ImportedParticles> particles;
+  /// Volume of the shape inside the domain (exact when `volume_exact`; else a quadrature);
+  /// imported particles: their count times dx^D.
+  double volume = 0.0;
+  bool volume_exact = true;
+  InitialState initial = InitialState::Uniform;
   Real3 velocity{0, 0, 0};
   std::optional<double> dx;        ///< spacing override (Sod's 8:1 setup)
   std::optional<double> density;   ///< default: material.rho0
@@ -61,11 +86,23 @@ struct Walls {
   /// Lattice layers; 0 (the default): as few as give a particle at the wall a full support,
   /// see wall_layers() in scene.hpp.
   int layers = 0;
+  /// Set when the case has obstacles: their boundary particles are walls' particles too.
+  bool obstacles = false;
+  /// Whether the scene has boundary particles (on a side or in an obstacle).
   bool any() const {
+    if (obstacles) return true;
     for (bool s : sides)
       if (s) return true;
     return false;
   }
+};
+
+/// An obstacle inside the domain: boundary particles on the scene's lattice filling the shape
+/// to the walls' depth (wall_layers() spacings), of the same kind as the walls' particles.
+struct Obstacle {
+  std::shared_ptr<const geometry::Shape> shape;
+  Box box;              ///< bounding box clipped by the domain
+  double volume = 0.0;  ///< of the shape inside the domain
 };
 
 struct Material {
@@ -139,6 +176,7 @@ struct Case {
   std::optional<LatticeKind> lattice;
   std::vector<FluidBlock> fluid;
   Walls walls;
+  std::vector<Obstacle> obstacles;
   Material material;
   Method method;
   Kernel kernel;

@@ -39,8 +39,13 @@ struct Resolved {
 
 Resolved resolve(const Case& c);
 
-/// The particle count of the scene estimated from volumes (one particle per dx^D), without
-/// generating it: cheap for any size, used to refuse a scene before anything is allocated.
+/// The same numbers without generating the scene (n_fluid, n_wall and fluid_mass stay 0):
+/// support, speeds, c0 and dt, which depend on the case alone.
+Resolved resolve_numbers(const Case& c);
+
+/// The particle count of the scene estimated from volumes (one particle per dx^D: each block's
+/// exact volume, or its quadrature; obstacles counted at their whole volume, an upper bound),
+/// without generating it: cheap for any size, used to refuse a scene before anything is allocated.
 double estimate_particles(const Case& c);
 
 /// Memory per particle (fluid or wall) of a run, measured on the 3D and 2D dam breaks

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -50,6 +51,12 @@ class MethodRoom {
   virtual LatticeKind default_lattice_for(const Case&) const { return default_lattice(); }
   /// Whether a fluid block's pressure must be positive (a gas: it sets the internal energy).
   virtual bool compressible() const { return false; }
+  /// The density at which the method's equation of state gives pressure `p` (a fluid block's
+  /// hydrostatic start, issue 10), for a method with one (weakly compressible); nullopt for a
+  /// method that keeps the density at rho0 and solves for the pressure. `r` holds c0.
+  virtual std::optional<double> rest_density(const Case&, const Resolved&, double) const {
+    return std::nullopt;
+  }
   /// Sets r.v_ref and r.c0 (the signal speed of the CFL step) from the scene's numbers.
   virtual void resolve(const Case& c, Resolved& r) const = 0;
   /// The phases of one run, each subscribed to its hook (phase.hpp). The effects the case names

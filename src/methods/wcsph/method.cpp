@@ -5,6 +5,8 @@
 #include "methods/shared/effects.hpp"
 #include "methods/wcsph/phases.hpp"
 
+#include <cmath>
+
 namespace hybridsph {
 namespace {
 
@@ -26,6 +28,12 @@ class Wcsph : public MethodOf<Wcsph> {
     const auto& p = c.method.get<WcsphParams>();
     r.v_ref = p.v_ref > 0 ? p.v_ref : default_v_ref(r);
     r.c0 = mach_tenth_c0(p.c0, r.v_ref);
+  }
+  /// Tait's equation inverted: rho = rho0 (1 + p / B)^(1 / gamma), B = rho0 c0^2 / gamma.
+  std::optional<double> rest_density(const Case& c, const Resolved& r, double p) const override {
+    const auto& w = c.method.get<WcsphParams>();
+    const double B = c.material.rho0 * r.c0 * r.c0 / w.gamma;
+    return c.material.rho0 * std::pow(1.0 + p / B, 1.0 / w.gamma);
   }
   template <int D>
   PhaseList<D> build(const Case& c, const Resolved& r) const {
