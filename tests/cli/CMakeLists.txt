@@ -31,3 +31,12 @@ add_test(NAME cli_restart
                  --ranks 2 -- ${HYBRIDSPH_MPIEXEC})
 set_tests_properties(cli_restart PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                             PROCESSORS 2 TIMEOUT 300)
+
+# Every case under cases/: --validate accepts it and a run of 3 steps on 2 ranks succeeds
+# (check_cases.py).
+add_test(NAME cli_cases
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cases.py
+                 --binary $<TARGET_FILE:hybridsph> --cases ${HYBRIDSPH_SOURCE_DIR}/cases --ranks 2
+                 -- ${HYBRIDSPH_MPIEXEC})
+set_tests_properties(cli_cases PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
+                                          PROCESSORS 2 TIMEOUT 600)
