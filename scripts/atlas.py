@@ -273,7 +273,7 @@ class Poiseuille(Problem):
         y, u = d["position"][:, 1], d["velocity"][:, 0]
         ue = sphrun.poiseuille(y, d["time"], self.F, self.NU, self.D)
         umax = self.F * self.D ** 2 / (8 * self.NU)
-        mid = np.abs(y - 0.5) < 0.5 * dx + 1e-9
+        mid = np.abs(y - 0.5) < 0.75 * dx
         return float(np.sqrt(np.mean((u - ue) ** 2)) / umax), {
             "u(centre) / u_series(centre)": float(np.mean(u[mid]) / np.mean(ue[mid])) if mid.any() else None}
 
@@ -402,7 +402,7 @@ def write_doc(results, args, elapsed, path):
     mode = "--quick" if args.quick else "full"
     L = ["# The atlas: what accuracy costs, per method", "",
          f"Made by `scripts/atlas.py{' --quick' if args.quick else ''}` ({mode} mode, {args.ranks} rank(s) per run, "
-         f"release build, this project's shared 2-core machine, {elapsed / 60:.1f} min in all; "
+         f"release build, this project's shared 2-core machine, {elapsed / 60:.1f} min of wall time in all; "
          f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}). Core-seconds are the CPU seconds "
          "(user + sys) of each run's process tree, set-up included; wall seconds are the run's own "
          "figure (summary.json) and carry the other sessions' load. Steps and mean dt (= t_end / steps) "
@@ -466,7 +466,34 @@ def write_doc(results, args, elapsed, path):
         sh = [s for _, s in vs if s is not None]
         L.append(f"| {k} | {len(ns)} | {np.median(ns):.0f} | {min(ns):.0f} | {max(ns):.0f} | "
                  f"{fmt(100 * float(np.median(sh)) if sh else None, '.1f')} % |")
-    L += ["", "## Closing note", "", "Per problem, the method on the Pareto front at the highest accuracy "
+    L += ["", "The timers are wall-clock sections of the stepping loop: on this shared machine the "
+          "other sessions' load inflates some runs (hence the max column); the median is the figure "
+          "to read.", ""]
+    L += ["## Limits of this atlas", "",
+          "- Taylor-Green: the case schema gives each fluid block one velocity and no pressure "
+          "field, so the vortex starts from the analytic velocity (one block per particle) without "
+          "its pressure p = -rho0 U^2 / 4 (cos 2kx + cos 2ky); the paper reading runs on the cubic "
+          "lattice there (its default close-packed lattice puts no site in a one-site block). The "
+          "vortex needs tension (p < 0 at the vortex centres without a background pressure): "
+          "PCISPH and DFSPH clamp their pressures at p >= 0 (the free-surface rule, "
+          "src/methods/pcisph/phases.hpp, src/methods/dfsph/phases.hpp) and the projection reading "
+          "is a unilateral constraint (rho <= (1 + eta) rho0), so none of them can hold the vortex "
+          "in this setup: their amplitudes turn negative (errors above 1). WCSPH runs without its "
+          "negative-pressure clamp here (method.clamp_negative_pressure=false).",
+          "- Hydrostatic tank: the tank starts from a uniform lattice at rest (no hydrostatic "
+          "initial density), so the error after the settle includes the sloshing that is left; "
+          "quick mode settles 1 s, full mode the issue's 2 s.",
+          "- Sod: one support radius for every particle (no adaptive h in this code yet), H = 2.4 "
+          "dx of the low-density side: the dense side is over-smoothed, unlike SWIFT's adaptive h; "
+          "the liquid methods have no energy equation and are not run on it.",
+          "- Dam break: the measured fronts of Martin & Moyce lag an inviscid computation (gate "
+          "removal, wall friction; the SPH fronts lead them at fine resolution), and the front is "
+          "the outermost particle centre (half a spacing behind the water's edge): the error "
+          "against the experiment does not vanish with h, and its 'order' is no convergence "
+          "order of the method.",
+          "- The liquid methods are not run on Sod, the gas flavours not on the liquid problems.",
+          "- The 3D dam break runs in full mode only.", ""]
+    L += ["## Closing note", "", "Per problem, the method on the Pareto front at the highest accuracy "
           "and at the lowest cost (this run):", ""] + closing + [""]
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
@@ -479,7 +506,18 @@ def main():
     ap.add_argument("--only", default="", help="comma-separated problem keys")
     ap.add_argument("--no-write", action="store_true", help="do not write docs/atlas.md")
     ap.add_argument("--json", default="", help="also dump the raw rows to this file")
+    ap.add_argument("--from-json", default="", help="rewrite the docs from the rows of an earlier --json dump")
     args = ap.parse_args()
+    if args.from_json:
+        import json
+        with open(args.from_json) as f:
+            dump = json.load(f)
+        by_key = {cls.key: cls for cls in PROBLEMS}
+        if isinstance(dump, list):  # the dump of an older version: rows only
+            dump = {"elapsed": float("nan"), "rows": dump}
+        results = [(by_key[k](args), rows) for k, rows in dump["rows"]]
+        write_doc(results, args, dump["elapsed"], os.path.join(ROOT, "docs", "atlas.md"))
+        return
     if not os.path.exists(sphrun.BINARY):
         sys.exit("no release build: cmake --preset release && cmake --build --preset release")
     sphrun.check_riemann()
@@ -501,7 +539,8 @@ def main():
     if args.json:
         import json
         with open(args.json, "w") as f:
-            json.dump([(P.key, rows) for P, rows in results], f, indent=1, default=str)
+            json.dump({"elapsed": elapsed, "rows": [(P.key, rows) for P, rows in results]}, f, indent=1,
+                      default=str)
     if not args.no_write:
         write_doc(results, args, elapsed, os.path.join(ROOT, "docs", "atlas.md"))
     print(f"done in {elapsed:.0f} s")
