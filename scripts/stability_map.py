@@ -178,6 +178,31 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
             cells.append(f"{'none' if best is None else f'{best:g} x'}" + (f" ({culprit})" if culprit else ""))
         L.append(f"| {method} | " + " | ".join(cells) + " |")
     L.append("")
+    L += ["Reading the map: *stable* is the watchdog's verdict only (the run finished: no energy "
+          "growth beyond its bound, no particle escaped, nothing non-finite); a stable cell can "
+          "still be inaccurate, so each table shows the max density error and the energy drift. "
+          "The watchdog's bounds are those of src/simulation.cpp (README, \"Runs that fail\").", ""]
+    L += ["Stable cells per method, out of the cells of the grid (all cases, supports and steps), "
+          "and at the paper's claim \"even when the number of neighbouring particles is low\" "
+          "(H <= 2 dx) and \"even with higher time steps\" (dt >= 2 x the CFL step):", "",
+          "| method | stable, all cells | H <= 2 dx | dt >= 2 x CFL | H <= 2 dx and dt >= 2 x CFL |",
+          "| --- | --- | --- | --- | --- |"]
+    for method in methods:
+        mine = [r for r in rows if r["method"] == method]
+
+        def frac(sel):
+            sel = list(sel)
+            return f"{sum(r['verdict'] == 'stable' for r in sel)} / {len(sel)}"
+        L.append(f"| {method} | {frac(mine)} | {frac(r for r in mine if r['support'] <= 2)} | "
+                 f"{frac(r for r in mine if r['multiple'] >= 2)} | "
+                 f"{frac(r for r in mine if r['support'] <= 2 and r['multiple'] >= 2)} |")
+    L.append("")
+    odd = [r for r in rows if r["verdict"] not in ("stable", "diverged")]
+    if odd:
+        L += ["Cells that ended neither completed nor diverged (a crash, not a verdict):", ""]
+        L += [f"- {r['case']}, {r['method']}, H = {r['support']:g} dx, dt x {r['multiple']:g}: "
+              f"{r['verdict']}: `{r.get('note', '')}`" for r in odd]
+        L.append("")
     for case in cases:
         L += [f"## {case} (cases/atlas/stab_{case}.yaml)", "",
               "Max density error [%] of a stable run, **D** diverged (watchdog), energy drift in "
@@ -233,7 +258,7 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
     fig.savefig(os.path.join(ROOT, "docs", "stability_map.png"), dpi=110, bbox_inches="tight")
     plt.close(fig)
     L += ["![stability map](stability_map.png)", "",
-          f"({len(rows)} cells, {elapsed / 60:.1f} min.)", ""]
+          f"({len(rows)} cells; {sum(r.get('cpu') or 0 for r in rows) / 60:.1f} CPU minutes in all.)", ""]
     with open(os.path.join(ROOT, "docs", "stability.md"), "w") as f:
         f.write("\n".join(L) + "\n")
 
