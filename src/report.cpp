@@ -108,8 +108,18 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   j["load_imbalance"] = r.load_imbalance;
   j["max_density_error"] = r.max_density_error;
   j["final_density_error"] = b.max_density_error;
-  j["energy"] = {{"kinetic", b.kinetic}, {"gravity", b.gravity}, {"potential", b.potential},
-                 {"heat", b.heat},       {"total", b.total()},   {"initial_total", a.total()}};
+  if (r.n_wall > 0)  // docs/method.md, "Walls": every step's minimum over the fluid, in dx
+    j["walls"] = {{"min_wall_distance", r.min_wall_distance},
+                  {"min_wall_distance_time", r.min_wall_time},
+                  {"min_wall_particle_distance", r.min_wall_particle_distance}};
+  j["energy"] = {{"kinetic", b.kinetic},
+                 {"gravity", b.gravity},
+                 {"potential", b.potential},
+                 {"heat", b.heat},
+                 {"total", b.total()},
+                 {"initial_total", a.total()},
+                 {"max_rise", r.max_energy_rise},
+                 {"max_rise_time", r.max_energy_rise_time}};
   j["drift"] = {{"mass", relative_drift(b.mass, a.mass, a.mass)},
                 {"momentum", std::sqrt(dp) / p_scale},
                 {"energy", relative_drift(b.total(), a.total(), e_scale)}};
@@ -145,6 +155,11 @@ void print_report(std::FILE* out, const RunReport& r) {
   for (const auto& [name, c] : r.counters)
     fmt::print(out, "  {:<24} mean {:.4g} per step, max {:.4g}, total {:.4g}\n", name, c.mean(),
                c.max, c.total);
+  if (r.n_wall > 0)
+    fmt::print(out,
+               "  closest to a wall: {:.3g} dx from a face (t = {:.4g} s), {:.3g} dx from a "
+               "wall particle\n",
+               r.min_wall_distance, r.min_wall_time, r.min_wall_particle_distance);
   fmt::print(out, "  max density error {:.3g} %; energy {:.6g} J -> {:.6g} J; mass {:.6g} kg\n",
              100.0 * r.max_density_error, r.first.total(), r.last.total(), r.last.mass);
 }

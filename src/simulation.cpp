@@ -87,15 +87,19 @@ enum CheckpointRequest : int { kNoRequest = 0, kWallClockDue = 1, kStopSignal = 
 /// smallest key over all ranks is returned in `worst`, 0 when none): it rides on the same
 /// reduction, so the watchdog costs no extra message on a healthy step. So does `request`, this
 /// rank's CheckpointRequest on entry, the largest over all ranks on return.
-template <int D, class Flag>
+/// `gap(i)` is a local fluid particle's distance to the walls ({face, nearest wall particle},
+/// in dx; Simulation::wall_gap): their minima ride on the same MAX reduction, negated.
+template <int D, class Flag, class Gap>
 Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
-                     const PhaseList<D>& phases, Flag&& flag, double& worst, int& request) {
+                     const PhaseList<D>& phases, Flag&& flag, Gap&& gap, double& worst,
+                     int& request) {
   // [mass, momentum x3, kinetic, gravity potential, heat, phase potentials]
   std::array<double, 8> sum{};
   for (const auto& phase : phases) sum[7] += phase->potential_energy();
-  // [max density error, -(smallest watchdog key), checkpoint request], reduced with MAX
-  std::array<double, 3> max_err_key{0.0, -std::numeric_limits<double>::infinity(),
-                                    static_cast<double>(request)};
+  // [max density error, -(smallest watchdog key), checkpoint request, -(smallest face
+  // distance), -(smallest wall particle distance)], reduced with MAX
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::array<double, 5> max_err_key{0.0, -kInf, static_cast<double>(request), -kInf, -kInf};
   double& max_err = max_err_key[0];
   const Vec<D> g = c.effects.gravity ? from3<D>(*c.effects.gravity) : Vec<D>::Zero();
   for (std::size_t i = 0; i < p.n_local; ++i) {
@@ -109,9 +113,15 @@ Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
     if (p.has(Field::Density))
       max_err = std::max(max_err, (p.rho[i] - c.material.rho0) / c.material.rho0);
     if (const double key = flag(i); key > 0) max_err_key[1] = std::max(max_err_key[1], -key);
+    if (c.walls.any()) {
+      const std::array<double, 2> g_i = gap(i);
+      max_err_key[3] = std::max(max_err_key[3], -g_i[0]);
+      max_err_key[4] = std::max(max_err_key[4], -g_i[1]);
+    }
   }
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(MPI_IN_PLACE, max_err_key.data(), 3, MPI_DOUBLE, MPI_MAX, comm);
+  MPI_Allreduce(MPI_IN_PLACE, max_err_key.data(), static_cast<int>(max_err_key.size()), MPI_DOUBLE,
+                MPI_MAX, comm);
   worst = std::isfinite(max_err_key[1]) ? -max_err_key[1] : 0.0;
   request = static_cast<int>(max_err_key[2]);
   Diagnostics d;
@@ -122,6 +132,8 @@ Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
   d.heat = sum[6];
   d.potential = sum[7];
   d.max_density_error = max_err;
+  d.min_wall_distance = -max_err_key[3];
+  d.min_wall_particle_distance = -max_err_key[4];
   return d;
 }
 
@@ -132,6 +144,14 @@ struct LoopState {
   std::int64_t step = 0;
   double next_output = 0.0;  ///< simulated time of the next snapshot
   double max_density_error = 0.0;
+  /// Smallest distance of a fluid particle to a wall face and to a wall particle over the run
+  /// [dx] (Diagnostics), and the time of the first.
+  double min_wall_distance = std::numeric_limits<double>::infinity();
+  double min_wall_particle_distance = std::numeric_limits<double>::infinity();
+  double min_wall_time = 0.0;
+  /// Largest E(t) - E(0) of the booked total energy over the run's steps, and when.
+  double max_energy_rise = -std::numeric_limits<double>::infinity();
+  double max_energy_rise_time = 0.0;
   std::optional<Diagnostics> first;  ///< the state at t = 0 (drifts are measured against it)
   Diagnostics last{};
   double next_checkpoint = 0.0;  ///< simulated time of the next checkpoint (checkpoint_interval)
@@ -278,7 +298,7 @@ class Simulation {
         double worst = 0.0;
         diag = diagnose(
             comm_, particles_, case_, phases_, [&](std::size_t i) { return watchdog_key(i); },
-            worst, request);
+            [&](std::size_t i) { return wall_gap(i); }, worst, request);
         if (!st.first) st.first = diag;
         diverged = watchdog(diag, *st.first, worst);
       });
@@ -291,6 +311,16 @@ class Simulation {
         break;
       }
       st.max_density_error = std::max(st.max_density_error, diag.max_density_error);
+      if (diag.min_wall_distance < st.min_wall_distance) {
+        st.min_wall_distance = diag.min_wall_distance;
+        st.min_wall_time = st.time;
+      }
+      st.min_wall_particle_distance =
+          std::min(st.min_wall_particle_distance, diag.min_wall_particle_distance);
+      if (diag.total() - st.first->total() > st.max_energy_rise) {
+        st.max_energy_rise = diag.total() - st.first->total();
+        st.max_energy_rise_time = st.time;
+      }
       st.last = diag;
 
       if (st.time + eps_t >= st.next_output || last) {
@@ -491,6 +521,11 @@ class Simulation {
     state["next_checkpoint"] = exact(st.next_checkpoint);
     state["checkpoints"] = st.checkpoints;
     state["max_density_error"] = exact(st.max_density_error);
+    state["min_wall_distance"] = exact(st.min_wall_distance);
+    state["min_wall_particle_distance"] = exact(st.min_wall_particle_distance);
+    state["min_wall_time"] = exact(st.min_wall_time);
+    state["max_energy_rise"] = exact(st.max_energy_rise);
+    state["max_energy_rise_time"] = exact(st.max_energy_rise_time);
     state["first"] = st.first ? to_json(*st.first) : nlohmann::json();
     state["last"] = to_json(st.last);
     state["rebalances"] = rebalances_;
@@ -585,6 +620,13 @@ class Simulation {
       st.next_checkpoint = exact(state.at("next_checkpoint"));
       st.checkpoints = static_cast<int>(json_int(state.at("checkpoints")));
       st.max_density_error = exact(state.at("max_density_error"));
+      if (state.contains("min_wall_distance")) {  // checkpoints from before issue 10: absent
+        st.min_wall_distance = exact(state.at("min_wall_distance"));
+        st.min_wall_particle_distance = exact(state.at("min_wall_particle_distance"));
+        st.min_wall_time = exact(state.at("min_wall_time"));
+        st.max_energy_rise = exact(state.at("max_energy_rise"));
+        st.max_energy_rise_time = exact(state.at("max_energy_rise_time"));
+      }
       if (!state.at("first").is_null()) st.first = diagnostics_of(state.at("first"));
       st.last = diagnostics_of(state.at("last"));
       rebalances_ = static_cast<int>(json_int(state.at("rebalances")));
@@ -754,6 +796,42 @@ class Simulation {
 
   /// A speed no particle of a healthy run reaches (Resolved::speed_bound, from the method).
   double speed_limit() const { return resolved_.speed_bound; }
+
+  /// A local fluid particle's distance to the walls, in units of dx (issue 10, "walls that
+  /// hold"; docs/method.md, "Walls"): {signed distance to the nearest walled face of the domain
+  /// box (negative: past the face; a face counts only where the particle lies within the
+  /// walls' extent on the other axes, so a splash above an open tank's side wall is not "in"
+  /// it), distance to the nearest boundary particle among this step's pairs (infinite beyond
+  /// the support)}. The boundary particles nearest a flat wall sit dx/2 behind its face, so
+  /// for those walls the second minus 1/2 is the face distance overestimated by at most
+  /// sqrt((d + 1/2)^2 + 1/4) - (d + 1/2) <= 0.21 (a particle between two wall columns); it also
+  /// covers walls that are not domain faces (obstacles).
+  std::array<double, 2> wall_gap(std::size_t i) const {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const Vec<D>& x = particles_.x[i];
+    const double dx = case_.dx;
+    const double thick = (wall_layers(case_) + 1) * dx;  // the walls' depth, a spacing to spare
+    double face = kInf;
+    for (int k = 0; k < D; ++k)
+      for (int side = 0; side < 2; ++side) {
+        if (!case_.walls.sides[2 * k + side]) continue;
+        bool within = true;
+        for (int j = 0; j < D; ++j) {
+          if (j == k) continue;
+          const double lo = case_.domain.lo[j] - (case_.walls.sides[2 * j] ? thick : 0.0);
+          const double hi = case_.domain.hi[j] + (case_.walls.sides[2 * j + 1] ? thick : 0.0);
+          within = within && x[j] >= lo && x[j] <= hi;
+        }
+        if (within)
+          face = std::min(face, side == 0 ? x[k] - case_.domain.lo[k] : case_.domain.hi[k] - x[k]);
+      }
+    double near2 = kInf;
+    neighbours_.for_each(i, [&](std::uint32_t j, std::size_t) {
+      if (particles_.kind[j] != Kind::Fluid)
+        near2 = std::min(near2, (x - particles_.x[j]).squaredNorm());
+    });
+    return {face / dx, std::sqrt(near2) / dx};
+  }
 
   /// 0 for a healthy local fluid particle, else its watchdog key: a non-finite position,
   /// velocity or acceleration; outside the domain by more than the wall thickness plus one
@@ -1122,6 +1200,11 @@ class Simulation {
     r.first = first;
     r.last = state_.last;
     r.max_density_error = max_density_error;
+    r.min_wall_distance = state_.min_wall_distance;
+    r.min_wall_particle_distance = state_.min_wall_particle_distance;
+    r.min_wall_time = state_.min_wall_time;
+    r.max_energy_rise = state_.max_energy_rise;
+    r.max_energy_rise_time = state_.max_energy_rise_time;
     r.snapshots = static_cast<int>(snapshots_.size());
     r.resolved = resolved_;
     return r;

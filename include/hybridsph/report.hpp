@@ -25,6 +25,10 @@ struct Diagnostics {
   double potential = 0.0;          ///< pair potential (hybrid)
   double heat = 0.0;               ///< sum m u
   double max_density_error = 0.0;  ///< max (rho - rho0) / rho0: compression
+  /// Smallest signed distance of a fluid particle to a walled face of the domain [dx]
+  /// (negative: past it; +inf without walls), and to the nearest boundary particle [dx].
+  double min_wall_distance = 0.0;
+  double min_wall_particle_distance = 0.0;
   double total() const { return kinetic + gravity + potential + heat; }
 };
 
@@ -62,6 +66,11 @@ struct RunReport {
   Diagnostics first, last;
   std::map<std::string, StepCounters::Series> counters;
   double max_density_error = 0.0;
+  /// Over every step of the run [dx]: Diagnostics::min_wall_distance (and when first reached),
+  /// Diagnostics::min_wall_particle_distance.
+  double min_wall_distance = 0.0, min_wall_particle_distance = 0.0, min_wall_time = 0.0;
+  /// Largest E(t) - E(0) of Diagnostics::total() over every step, and its time.
+  double max_energy_rise = 0.0, max_energy_rise_time = 0.0;
   Resolved resolved;
 };
 

@@ -111,6 +111,7 @@ class Hybrid : public MethodOf<Hybrid> {
         phases.push_back(std::make_unique<EosDisplacementPressure<D>>(
             c.material.rho0, c.material.rho0 * r.c0 * r.c0, hp.beta1));
         phases.push_back(std::make_unique<SymmetricPressureForce<D>>());
+        add_wall_repulsion<D>(c, r, phases);  // docs/method.md, "Walls"
         break;
       }
       case HybridReading::Projection: {  // docs/method.md, "Liquid readings": projection
@@ -124,6 +125,7 @@ class Hybrid : public MethodOf<Hybrid> {
         if (c.effects.gravity) s.gravity = *c.effects.gravity;
         s.n_fluid = static_cast<double>(r.n_fluid);
         phases.push_back(std::make_unique<ProjectionPressure<D>>(s));  // hook: pressure solve
+        add_wall_repulsion<D>(c, r, phases);  // hook force (docs/method.md, "Walls")
         break;
       }
     }

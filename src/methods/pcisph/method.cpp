@@ -54,6 +54,7 @@ class Pcisph : public MethodOf<Pcisph> {
     PhaseList<D> phases;
     phases.push_back(
         std::make_unique<PcisphPressure<D>>(s, SmoothingKernel<D>(c.kernel.kind, r.support)));
+    add_wall_repulsion<D>(c, r, phases);  // hook force: the solve sees it (docs/method.md, "Walls")
     add_effect_phases<D>(c, r, phases);
     return phases;
   }

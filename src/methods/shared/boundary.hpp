@@ -1,11 +1,15 @@
-// Pressure at boundary particles and the symmetric pressure acceleration with rho ~ rho0, as
-// the predictor-correctors that solve for a pressure use them (PCISPH, the hybrid's projection
-// reading).
+// Walls (docs/method.md, "Walls"): the pressure at boundary particles and the symmetric pressure
+// acceleration with rho ~ rho0, as the predictor-correctors that solve for a pressure use them
+// (PCISPH, the hybrid's projection reading), and the short-range wall force of every liquid
+// method.
 #pragma once
 
+#include "hybridsph/case.hpp"
 #include "hybridsph/phase.hpp"
+#include "hybridsph/scene.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 namespace hybridsph {
@@ -49,6 +53,69 @@ void symmetric_pressure_acceleration(const Particles<D>& p, const NeighbourList<
     });
     out[i] = acc;
   }
+}
+
+/// Monaghan (1994, "Simulating free surface flows with SPH", J. Comput. Phys. 110, 399, eq.
+/// 4.1)'s short-range boundary force, a Lennard-Jones pair force per unit mass between a fluid
+/// particle i and a boundary particle b closer than r0:
+///     a_i += D [(r0 / r)^12 - (r0 / r)^4] (x_i - x_b) / r^2,     r < r0,
+/// with r0 the rest spacing dx (Monaghan's "initial particle spacing": it never acts on the
+/// rest lattice, whose first layer sits dx from the first wall layer) and D "of the order of
+/// the square of the largest velocity", Monaghan's 5 g H, written 2.5 v_ref^2 (v_ref = sqrt(2 g
+/// H) is the code's default reference speed; a case's initial speed raises it). It is
+/// conservative: its energy per pair, m_i D [((r0/r)^12 - 1)/12 - ((r0/r)^4 - 1)/4], is booked
+/// as potential energy, so the energy budget sees it; a particle approaching one wall particle
+/// head-on at a normal speed below sqrt(2 U(0.75 r0) / m) = 3.2 v_ref turns before r = 0.75 dx,
+/// i.e. a quarter spacing in front of the face (the bound tests/stability asserts). Why
+/// (docs/method.md, "Walls"): the wall pressure of every method here (mirroring or Adami's
+/// extrapolation) comes from the fluid's own pressure, which is zero in a splash whose summation
+/// density lies below rho0, so a fast thin sheet met no wall force until it was past the face
+/// (measured: 0.42 dx past it, WCSPH dam break). Counter `wall_repulsion_pairs`: the fluid-wall
+/// pairs inside r0 in a step (summed over ranks).
+template <int D>
+class WallRepulsion : public Phase<D> {
+ public:
+  WallRepulsion(double r0, double strength) : r0_(r0), D_(strength) {}
+  std::string name() const override { return "wall-repulsion"; }
+  bool cached_w() const override { return false; }
+  bool cached_g() const override { return false; }
+  FieldSet fields() const override { return {Field::Acceleration}; }
+  void run(StepContext<D>& ctx) override {
+    auto& p = ctx.particles;
+    const double r0_2 = r0_ * r0_;
+    energy_ = 0.0;
+    double pairs = 0.0;
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      if (p.kind[i] != Kind::Fluid) continue;
+      Vec<D> acc = Vec<D>::Zero();
+      double u = 0.0;
+      ctx.neighbours.for_each(i, [&](std::uint32_t b, std::size_t) {
+        if (p.kind[b] == Kind::Fluid) return;
+        const Vec<D> xib = p.x[i] - p.x[b];
+        const double r2 = xib.squaredNorm();
+        if (r2 >= r0_2 || r2 <= 0.0) return;
+        const double q2 = r0_2 / r2, q4 = q2 * q2, q12 = q4 * q4 * q4;
+        acc += (D_ * (q12 - q4) / r2) * xib;
+        u += D_ * ((q12 - 1.0) / 12.0 - (q4 - 1.0) / 4.0);
+        pairs += 1.0;
+      });
+      p.a[i] += acc;
+      energy_ += p.m[i] * u;
+    }
+    ctx.counters.sum["wall_repulsion_pairs"] = pairs;
+  }
+  double potential_energy() const override { return energy_; }
+
+ private:
+  double r0_, D_;
+  double energy_ = 0.0;
+};
+
+/// The wall force every liquid method adds (WallRepulsion), or none without walls.
+template <int D>
+void add_wall_repulsion(const Case& c, const Resolved& r, PhaseList<D>& phases) {
+  if (!c.walls.any()) return;
+  phases.push_back(std::make_unique<WallRepulsion<D>>(c.dx, 2.5 * r.v_ref * r.v_ref));
 }
 
 }  // namespace hybridsph

@@ -2,6 +2,7 @@
 // force; the case's viscosity and gravity.
 #include "methods/wcsph/method.hpp"
 
+#include "methods/shared/boundary.hpp"
 #include "methods/shared/effects.hpp"
 #include "methods/wcsph/phases.hpp"
 
@@ -35,6 +36,7 @@ class Wcsph : public MethodOf<Wcsph> {
     phases.push_back(std::make_unique<TaitPressure<D>>(
         TaitEos{c.material.rho0, B, p.gamma, p.clamp_negative_pressure}));
     phases.push_back(std::make_unique<SymmetricPressureForce<D>>());
+    add_wall_repulsion<D>(c, r, phases);  // docs/method.md, "Walls"
     add_effect_phases<D>(c, r, phases);
     return phases;
   }

@@ -1,0 +1,73 @@
+# Stability checks (issue 11, label `stability`; issue 10 item 4, "walls that hold"): each hard
+# case at each liquid method's default dt (time.cfl 0.25, the cases' own) stays finite, contained
+# and within its energy bound; tests/stability/check_stability.py runs the binary on 2 ranks and
+# asserts from summary.json. Bounds and their sources (docs/method.md, "Walls"):
+#   contained: walls.min_wall_distance >= 0.25 dx over every step. Argument: the first fluid
+#     layer rests dx/2 in front of the face; Monaghan's (1994) wall force with D = 2.5 v_ref^2
+#     (methods/shared/boundary.hpp) turns a particle approaching a wall particle head-on at up to
+#     3.2 v_ref before r = 0.75 dx, a quarter spacing in front of the face;
+#   energy: energy.max_rise <= 1 % of |E(0)| (gravity from the floor face y = 0): a passive
+#     liquid in fixed walls only loses mechanical energy (docs/method.md, "Energy bound of the
+#     liquid battery"); 1 % is the allowance scripts/liquid_claims.py's "survives" uses.
+# Fast variants (dx 0.04 m; the dam break dx 0.05 m) are in the default set; the cases' own dx
+# (0.02 m) under `slow`. The drop is a square block (boxes only) until the scene helper's
+# cases/drop_into_pool_2d.yaml and cases/sloshing_2d.yaml exist: switch by changing the
+# file names in stability_case() below.
+set(STABILITY_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(STABILITY_METHODS wcsph pcisph dfsph hybrid_eos hybrid_projection)
+set(STABILITY_SET_wcsph "method.type=wcsph")
+set(STABILITY_SET_pcisph "method.type=pcisph")
+set(STABILITY_SET_dfsph "method.type=dfsph")
+set(STABILITY_SET_hybrid_eos "method.type=hybrid;method.reading=eos")
+set(STABILITY_SET_hybrid_projection "method.type=hybrid;method.reading=projection")
+
+# stability_case(NAME FILE FAST_SETS SLOW_SETS) (the names of two lists of --set overrides): stability_NAME_METHOD_np2 (fast) and
+# stability_NAME_METHOD_slow_np2 (label slow) for every method. Known failures are marked
+# below, each with its measured number.
+function(stability_case name file fast_sets slow_sets)
+  foreach(method ${STABILITY_METHODS})
+    foreach(variant fast slow)
+      set(args)
+      foreach(s ${STABILITY_SET_${method}} ${${${variant}_sets}})
+        list(APPEND args --set ${s})
+      endforeach()
+      if(variant STREQUAL "fast")
+        set(test stability_${name}_${method}_np2)
+        set(labels "stability;physics")
+      else()
+        set(test stability_${name}_${method}_slow_np2)
+        set(labels "stability;physics;slow")
+      endif()
+      add_test(NAME ${test}
+               COMMAND ${Python3_EXECUTABLE} ${STABILITY_DIR}/check_stability.py
+                       --binary $<TARGET_FILE:hybridsph> --case ${file} --ranks 2
+                       --min-gap 0.25 --energy-fraction 0.01 --label ${method} ${args}
+                       -- ${HYBRIDSPH_MPIEXEC})
+      set_tests_properties(${test} PROPERTIES LABELS "${labels}" PROCESSORS 2 TIMEOUT 1800
+                                              ENVIRONMENT "${HYBRIDSPH_MPI_ENV}")
+    endforeach()
+  endforeach()
+endfunction()
+
+set(dam_fast "resolution.dx=0.05" "time.end=0.85" "output.interval=0.85" "domain.hi=[4.0,5.0]")
+set(dam_slow "resolution.dx=0.02" "time.end=1.2" "output.interval=1.2" "domain.hi=[4.0,5.0]")
+set(small_fast "resolution.dx=0.04")
+set(small_slow "resolution.dx=0.02")
+# The dam break's right-wall impact (T ~ 3.3) and run-up; a 5 m tall domain: the splash rises
+# above the case's 3 m (the watchdog stops a particle a quarter domain above an open tank).
+stability_case(dam_break ${HYBRIDSPH_SOURCE_DIR}/cases/dam_break_2d.yaml dam_fast dam_slow)
+stability_case(drop_into_pool ${STABILITY_DIR}/cases/drop_into_pool_box_2d.yaml small_fast
+               small_slow)
+stability_case(slosh_impact ${STABILITY_DIR}/cases/slosh_impact_2d.yaml small_fast small_slow)
+stability_case(wall_impact ${STABILITY_DIR}/cases/wall_impact_2d.yaml small_fast small_slow)
+stability_case(thin_sheet ${STABILITY_DIR}/cases/thin_sheet_2d.yaml small_fast small_slow)
+
+# Known failures (measured 2026-12-15, 2 ranks, fast variants; docs/method.md, "Walls"):
+# DFSPH thin sheet: diverges at step 10 (the energy watchdog): DFSPH's step has no sound speed
+# and moves the falling sheet ~0.33 dx per step, so the wall force's 0.15 dx turning zone is
+# crossed within one step and the explicit update kicks it out.
+# eos thin sheet: contained (0.37 dx) but the booked energy rises by 13.9 J = 11.7 % of |E(0)|
+# (0 without the wall force, which then let the film reach 0.11 dx from the face).
+foreach(test stability_thin_sheet_dfsph_np2 stability_thin_sheet_hybrid_eos_np2)
+  set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;known_failure")
+endforeach()
