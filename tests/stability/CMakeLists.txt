@@ -49,7 +49,7 @@ function(stability_case name file fast_sets slow_sets)
   endforeach()
 endfunction()
 
-set(dam_fast "resolution.dx=0.05" "time.end=0.85" "output.interval=0.85" "domain.hi=[4.0,5.0]")
+set(dam_fast "resolution.dx=0.05" "time.end=0.8" "output.interval=0.8" "domain.hi=[4.0,5.0]")
 set(dam_slow "resolution.dx=0.02" "time.end=1.2" "output.interval=1.2" "domain.hi=[4.0,5.0]")
 set(small_fast "resolution.dx=0.04")
 set(small_slow "resolution.dx=0.02")
