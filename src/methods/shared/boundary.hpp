@@ -77,6 +77,8 @@ class WallRepulsion : public Phase<D> {
  public:
   WallRepulsion(double r0, double strength) : r0_(r0), D_(strength) {}
   std::string name() const override { return "wall-repulsion"; }
+  /// Sums over the fluid's lists only (which hold the walls): walls need no lists of their own.
+  bool wall_neighbours() const override { return false; }
   bool cached_w() const override { return false; }
   bool cached_g() const override { return false; }
   FieldSet fields() const override { return {Field::Acceleration}; }
