@@ -12,6 +12,10 @@ endif()
 option(HYBRIDSPH_WERROR "Treat warnings as errors" OFF)
 option(HYBRIDSPH_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(HYBRIDSPH_TESTS "Build the tests" ON)
+# The real type of the neighbour list's per-pair kernel cache (W, dW/dr / r): float (OFF, the
+# default, half the memory of the pairs) or double; positions and sums are double either way.
+# docs/benchmarks.md, "Float or double", has the measurement behind the default.
+option(HYBRIDSPH_PAIR_DOUBLE "Cache per-pair kernel values in double instead of float" OFF)
 
 # --- dependencies: all from Debian's packages, none vendored ---------------------------
 find_package(MPI REQUIRED COMPONENTS C CXX)
@@ -46,7 +50,8 @@ add_library(hybridsph_core STATIC ${HYBRIDSPH_SOURCES})
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/neighbours.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(hybridsph_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(hybridsph_core PUBLIC HYBRIDSPH_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(hybridsph_core PUBLIC HYBRIDSPH_VERSION="${PROJECT_VERSION}"
+                           $<$<BOOL:${HYBRIDSPH_PAIR_DOUBLE}>:HYBRIDSPH_PAIR_DOUBLE>)
 target_link_libraries(hybridsph_core
   PUBLIC MPI::MPI_CXX Eigen3::Eigen yaml-cpp PkgConfig::HDF5 hybridsph_metis fmt::fmt
   PRIVATE nlohmann_json::nlohmann_json hybridsph_warnings)

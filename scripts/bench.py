@@ -1,11 +1,22 @@
 #!/usr/bin/python3
 """Side-by-side benchmark of the 3D dam break (cases/dam_break_3d.yaml, issue 8).
 
-    scripts/bench.py END_TIME [--methods wcsph,pcisph,hybrid] [--ranks 1,2]
-                              [--before-rev REV | --before BINARY] [--skins 0,0.1,0.2,0.3]
-                              [--no-splishsplash] [--skin S] [--write]
+    scripts/bench.py [END_TIME] [--methods wcsph,pcisph,dfsph,hybrid] [--ranks 1,2]
+                                [--before-rev REV | --before BINARY] [--skins 0,0.1,0.2,0.3]
+                                [--no-splishsplash] [--skin S] [--quick] [--write]
 
-Runs the case to END_TIME simulated seconds with each hybridsph method on 1 and 2 ranks
+The page's tables and plot are remade by one command (the lead's full run, ~1 h on a quiet
+2-core machine):
+
+    scripts/bench.py 0.02 --before-rev 0bcf3b7 --skins 0,0.1,0.2,0.3 --write
+
+and a smoke run of every row in a few minutes (1 rank, t = 0.005 s; nothing written unless
+--write is given) by
+
+    scripts/bench.py --quick
+
+Runs the case to END_TIME simulated seconds (default 0.02; --quick: 0.005 and 1 rank) with
+each hybridsph method on 1 and 2 ranks (hybrid: method.reading=eos, the default liquid reading)
 (1 rank pinned to core 0, 2 ranks to cores 0,1 with taskset), and, where the optional
 pysplishsplash==2.19.0 installs into the script's own venv (build/bench-venv: benchmarks
 only, never a build or test dependency), SPlisHSPlasH's WCSPH and DFSPH on the same scene
@@ -21,8 +32,11 @@ Per solver: wall and CPU seconds per simulated second per core, fluid particle-s
 second, steps and mean dt, average and max density error (compression (rho - rho0)/rho0,
 clipped at 0, of the fluid, averaged over the particles and over the samples every 0.01 s;
 max over the same samples), peak memory per particle (max RSS from /usr/bin/time, total and
-net of the process's baseline: hybridsph --version, or python importing pysplishsplash),
-and the hybridsph / SPlisHSPlasH ratios. --write puts the tables, the plot
+net of the process's baseline: hybridsph --version, or python importing pysplishsplash; and
+the summary's own figure, getrusage over all ranks, with the neighbour lists' and particle
+arrays' share), and the hybridsph / SPlisHSPlasH ratios; the fastest liquid method is the
+fastest hybridsph method whose average density error is at most 0.1 %. The load average
+(uptime) before and after the runs is written with the tables. --write puts the tables, the plot
 docs/bench_dam_break_3d.png and the per-phase tables into docs/benchmarks.md (replacing only
 the section this script wrote before). The machine is shared: compare ratios of one run.
 """
@@ -191,15 +205,19 @@ def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None):
     cmd = ["taskset", "-c", cores, "mpirun", "--bind-to", "none", "-np", str(ranks), binary, CASE,
            "--output", out, "--quiet", "--set", f"time.end={end}", "--set", f"method.type={method}",
            "--set", f"output.interval={SAMPLE}"]
+    if method == "hybrid" and label != "before":
+        cmd += ["--set", "method.reading=eos"]  # the liquid reading (the default, said explicitly)
     if skin is not None:
         cmd += ["--skin", str(skin)]
     rss, cpu = timed(cmd, out, env)
     s = json.load(open(os.path.join(out, "summary.json")))
-    return {"solver": f"hybridsph {method}" + (f" ({label})" if label else ""), "ranks": ranks,
+    name = "hybrid (eos)" if method == "hybrid" and label != "before" else method
+    return {"solver": f"hybridsph {name}" + (f" ({label})" if label else ""), "ranks": ranks,
             "n_fluid": s["particles"]["fluid"], "n_wall": s["particles"]["wall"],
             "steps": s["steps"], "time": s["time"], "wall": s["wall_seconds"], "cpu": cpu,
             "rss": rss, "samples": hybridsph_densities(out), "run_max": s["max_density_error"],
-            "timers": s["timers"], "counters": s.get("counters", {}), "cmd": cmd}
+            "timers": s["timers"], "counters": s.get("counters", {}), "cmd": cmd,
+            "memory": s.get("memory")}
 
 
 def run_splishsplash(method, end, tmp):
@@ -293,14 +311,33 @@ def solver_table(results):
     return "\n".join(rows)
 
 
+def memory_table(results):
+    """The summary's own memory figure (hybridsph 1-rank runs): getrusage's peak resident set
+    and the busiest rank's neighbour lists and particle arrays at their largest."""
+    rows = ["| solver | peak RSS (summary) [MB] | per particle [B] | neighbour lists [MB] | "
+            "particle arrays [MB] | lists per fluid particle [B] |",
+            "| --- | --- | --- | --- | --- | --- |"]
+    for r in results:
+        m = r.get("memory")
+        if not m or r["ranks"] != 1:
+            continue
+        rows.append(f"| {r['solver']} | {m['peak_rss_bytes_total'] / 1e6:.1f} | "
+                    f"{m['peak_rss_bytes_per_particle']:.0f} | "
+                    f"{m['neighbour_list_bytes_max_rank'] / 1e6:.1f} | "
+                    f"{m['particle_array_bytes_max_rank'] / 1e6:.1f} | "
+                    f"{m['neighbour_list_bytes_max_rank'] / r['n_fluid']:.0f} |")
+    return "\n".join(rows)
+
+
 def ratio_table(results):
     def find(name, ranks=1):
         return next((r for r in results if r["solver"] == name and r["ranks"] == ranks), None)
     sw, sd = find("SPlisHSPlasH WCSPH"), find("SPlisHSPlasH DFSPH")
     hw = find("hybridsph wcsph")
-    liquid = [r for r in results if r["solver"] in ("hybridsph pcisph", "hybridsph hybrid",
+    liquid = [r for r in results if r["solver"] in ("hybridsph pcisph", "hybridsph hybrid (eos)",
                                                     "hybridsph dfsph", "hybridsph wcsph")
               and r["ranks"] == 1]
+    accurate = [r for r in liquid if r["fig"]["avg_err"] <= 0.001]
     rows = ["| figure | hybridsph | SPlisHSPlasH | ratio (hybridsph / SPlisHSPlasH) | target |",
             "| --- | --- | --- | --- | --- |"]
     if hw and sw:
@@ -308,23 +345,32 @@ def ratio_table(results):
         rows.append(f"| WCSPH fluid particle-steps/s per core | {a:.3g} | {b:.3g} | {a / b:.2f} | >= 2 |")
         a, b = hw["fig"]["cpu_per_sim"], sw["fig"]["cpu_per_sim"]
         rows.append(f"| WCSPH CPU s per sim s | {a:.0f} | {b:.0f} | {a / b:.2f} | |")
-    if liquid and sd:
-        best = min(liquid, key=lambda r: r["fig"]["wall_per_sim"])
-        a, b = best["fig"]["wall_per_sim"], sd["fig"]["wall_per_sim"]
-        rows.append(f"| fastest liquid method ({best['solver']}) wall s / sim s / core vs DFSPH | "
-                    f"{a:.0f} | {b:.0f} | {a / b:.2f} | <= 0.5 at avg density error <= 0.1 % "
-                    f"(here {100 * best['fig']['avg_err']:.3f} % vs {100 * sd['fig']['avg_err']:.3f} %) |")
+    if accurate:
+        best = min(accurate, key=lambda r: r["fig"]["wall_per_sim"])
+        a = best["fig"]["wall_per_sim"]
+        b = sd["fig"]["wall_per_sim"] if sd else None
+        rows.append(f"| fastest liquid method at avg density error <= 0.1 % ({best['solver']}) "
+                    f"wall s / sim s / core vs DFSPH | {a:.0f} | " + (f"{b:.0f} | {a / b:.2f}" if b else "| ")
+                    + f" | <= 0.5 (here {100 * best['fig']['avg_err']:.3f} %"
+                    + (f" vs {100 * sd['fig']['avg_err']:.3f} %" if sd else "") + ") |")
+    for r in liquid:
+        if sd and r is not (min(accurate, key=lambda q: q["fig"]["wall_per_sim"]) if accurate else None):
+            a, b = r["fig"]["wall_per_sim"], sd["fig"]["wall_per_sim"]
+            rows.append(f"| {r['solver']} wall s / sim s / core vs DFSPH (avg density error "
+                        f"{100 * r['fig']['avg_err']:.3f} %) | {a:.0f} | {b:.0f} | {a / b:.2f} | |")
     one = {r["solver"]: r for r in results if r["ranks"] == 1}
     for r in results:
         if r["ranks"] == 2 and r["solver"] in one:
             eff = one[r["solver"]]["wall"] / (2 * r["wall"])
             rows.append(f"| strong scaling 1 -> 2 ranks, {r['solver']} | {100 * eff:.0f} % | | | >= 90 % |")
+    ref = sd or sw  # memory against SPlisHSPlasH's DFSPH (its liquid solver), else its WCSPH
     for r in results:
         if r["fig"]["mem"] is not None and r["solver"].startswith("hybridsph"):
             rows.append(f"| peak memory per particle, {r['solver']} (net of baseline) | "
                         f"{r['fig']['mem']:.0f} B ({r['fig']['mem_net']:.0f} B) | "
-                        + (f"{sw['fig']['mem']:.0f} B ({sw['fig']['mem_net']:.0f} B)" if sw else "")
-                        + " | | <= 400 B at >= 1e5 particles |")
+                        + (f"{ref['fig']['mem']:.0f} B ({ref['fig']['mem_net']:.0f} B), {ref['solver']}"
+                           f" | {r['fig']['mem'] / ref['fig']['mem']:.2f}" if ref else " | ")
+                        + " | <= 400 B at >= 1e5 particles |")
     return "\n".join(rows)
 
 
@@ -376,9 +422,13 @@ def main():
         splishsplash_worker(sys.argv[2], float(sys.argv[3]), sys.argv[4])
         return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("end", type=float, help="simulated end time [s]")
-    ap.add_argument("--methods", default="wcsph,pcisph,hybrid")
-    ap.add_argument("--ranks", default="1,2")
+    ap.add_argument("end", type=float, nargs="?", help="simulated end time [s] (default 0.02, "
+                    "--quick 0.005)")
+    ap.add_argument("--methods", default="wcsph,pcisph,dfsph,hybrid",
+                    help="hybridsph methods (hybrid runs its liquid reading, eos)")
+    ap.add_argument("--ranks", help="rank counts (default 1,2; --quick 1)")
+    ap.add_argument("--quick", action="store_true",
+                    help="a smoke run of every row: t = 0.005 s, 1 rank (unless given)")
     ap.add_argument("--before", help="another hybridsph binary: WCSPH 1 rank, for the phase table")
     ap.add_argument("--before-rev", help="git revision to build and run as --before")
     ap.add_argument("--skins", help="WCSPH 1-rank runs at these Verlet skins [H], e.g. 0,0.1,0.2,0.3")
@@ -386,6 +436,10 @@ def main():
     ap.add_argument("--no-splishsplash", action="store_true")
     ap.add_argument("--write", action="store_true", help="update docs/benchmarks.md and the plot")
     args = ap.parse_args()
+    if args.end is None:
+        args.end = 0.005 if args.quick else 0.02
+    if args.ranks is None:
+        args.ranks = "1" if args.quick else "1,2"
     if os.path.realpath(sys.executable) != os.path.realpath(VPY):
         have_sph = ensure_venv(not args.no_splishsplash)
         os.execv(VPY, [VPY, os.path.abspath(__file__)] + sys.argv[1:]
@@ -395,6 +449,7 @@ def main():
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMP_NUM_THREADS="1")
     tmp = tempfile.mkdtemp(prefix="hybridsph_bench_")
+    load_before = os.getloadavg()
     results = []
     for method in args.methods.split(","):
         for ranks in [int(r) for r in args.ranks.split(",")]:
@@ -422,6 +477,7 @@ def main():
             except subprocess.CalledProcessError as e:
                 print(f"SPlisHSPlasH {method} failed: {e}", file=sys.stderr)
     hyb_base = baseline_rss(env)
+    load_after = os.getloadavg()
     for r in results + ([before] if before else []):
         r["fig"] = figures(r, sph_base if r["solver"].startswith("SPlisHSPlasH") else hyb_base)
 
@@ -439,7 +495,11 @@ def main():
             "Memory: peak RSS (/usr/bin/time) over fluid + wall particles, 1-rank runs; net = minus "
             f"the process's baseline (hybridsph --version: {hyb_base / 2**20:.0f} MB"
             + (f"; python importing pysplishsplash: {sph_base / 2**20:.0f} MB" if sph_base else "")
-            + ").", "", solver_table(results + ([before] if before else [])), "",
+            + "). Machine load (uptime's 1/5/15-minute averages, 2 cores): "
+            f"{load_before[0]:.1f} / {load_before[1]:.1f} / {load_before[2]:.1f} before the runs, "
+            f"{load_after[0]:.1f} / {load_after[1]:.1f} / {load_after[2]:.1f} after.", "",
+            solver_table(results + ([before] if before else [])), "",
+            memory_table(results), "",
             "### Ratios and targets", "",
             ratio_table(results), "", f"![density error against cost]({os.path.basename(PLOT)})", ""]
     if skins:

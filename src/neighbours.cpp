@@ -4,14 +4,44 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace hybridsph {
 
+namespace {
+
+/// Grows `v` to `n` elements with capacity exactly n when it must reallocate (resize() alone
+/// would at least double the capacity).
+template <class T>
+void grow_to(std::vector<T>& v, std::size_t n) {
+  if (v.size() >= n) return;
+  if (v.capacity() < n) v.reserve(n);
+  v.resize(n);
+}
+
+template <class T>
+void release(std::vector<T>& v) {
+  std::vector<T>().swap(v);
+}
+
+template <class T>
+std::size_t capacity_bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+}  // namespace
+
 template <int D>
 void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& grid, double radius,
-                             bool wall_lists) {
+                             WallLists walls) {
   const std::size_t n = particles.size();
   const double r2max = radius * radius;
+  // The last generation of pairs is not needed while the candidates are rebuilt (select()
+  // sizes the next one from its count).
+  if (!offsets_.empty()) last_pairs_ = offsets_.back();
+  release(index_);
+  release(w_);
+  release(g_);
 
   // A local box of cells around everything this rank holds (ghosts and periodic images lie
   // outside the domain), aligned with the global grid so that cell membership is global.
@@ -39,28 +69,30 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   };
 
   // Counting sort by cell, then by global id within each cell (cells hold a handful of
-  // particles): the order the determinism rule needs, in O(n).
-  key_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) key_[i] = key_of(particles.x[i]);
-  cell_start_.assign(static_cast<std::size_t>(ncells) + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[static_cast<std::size_t>(key_[i]) + 1];
+  // particles): the order the determinism rule needs, in O(n). Scratch of this build only.
+  std::vector<std::int64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = key_of(particles.x[i]);
+  std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(ncells) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(key[i]) + 1];
   for (std::size_t c = 0; c < static_cast<std::size_t>(ncells); ++c)
-    cell_start_[c + 1] += cell_start_[c];
-  order_.resize(n);
-  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    order_[fill_[static_cast<std::size_t>(key_[i])]++] = static_cast<std::uint32_t>(i);
+    cell_start[c + 1] += cell_start[c];
+  std::vector<std::uint32_t> order(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      order[fill[static_cast<std::size_t>(key[i])]++] = static_cast<std::uint32_t>(i);
+  }
   auto by_id = [&](std::uint32_t a, std::uint32_t b) {
     if (particles.id[a] != particles.id[b]) return particles.id[a] < particles.id[b];
     return particles.kind[a] < particles.kind[b];  // fluid and wall ids are separate ranges
   };
   for (std::size_t c = 0; c < static_cast<std::size_t>(ncells); ++c)
-    if (cell_start_[c + 1] - cell_start_[c] > 1)
-      std::sort(order_.begin() + static_cast<std::ptrdiff_t>(cell_start_[c]),
-                order_.begin() + static_cast<std::ptrdiff_t>(cell_start_[c + 1]), by_id);
+    if (cell_start[c + 1] - cell_start[c] > 1)
+      std::sort(order.begin() + static_cast<std::ptrdiff_t>(cell_start[c]),
+                order.begin() + static_cast<std::ptrdiff_t>(cell_start[c + 1]), by_id);
   // Positions in cell order: the inner loop below reads them contiguously.
   std::vector<Vec<D>> xs(n);
-  for (std::size_t s = 0; s < n; ++s) xs[s] = particles.x[order_[s]];
+  for (std::size_t s = 0; s < n; ++s) xs[s] = particles.x[order[s]];
 
   // Stencil offsets in a fixed order.
   std::array<std::int64_t, D == 1 ? 3 : D == 2 ? 9 : 27> stencil;
@@ -78,33 +110,45 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   // Two passes, count then fill, so that the candidates take exactly their size (no growth
   // by doubling, whose slack and reallocation copies would set the peak memory).
   const std::size_t nlocal = particles.n_local;
-  cand_offsets_.assign(nlocal + 1, 0);
+  release(cand_index_);
+  std::vector<std::uint32_t>(nlocal + 1, 0).swap(cand_offsets_);
+  std::size_t total = 0;
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1) {
+      if (total > std::numeric_limits<std::uint32_t>::max())
+        throw std::length_error(
+            "neighbour lists: more than 2^32 - 1 candidates on one rank; use more ranks");
       for (std::size_t i = 0; i < nlocal; ++i) cand_offsets_[i + 1] += cand_offsets_[i];
-      cand_index_.clear();
-      cand_index_.shrink_to_fit();
-      cand_index_.resize(cand_offsets_[nlocal]);
+      cand_index_.reserve(total);
+      cand_index_.resize(total);
     }
     for (std::size_t i = 0; i < nlocal; ++i) {
-      if (!wall_lists && particles.kind[i] != Kind::Fluid) continue;
+      const bool fluid = particles.kind[i] == Kind::Fluid;
+      if (!fluid && walls == WallLists::None) continue;
+      const bool fluid_partners_only = !fluid && walls == WallLists::FluidPartners;
       const Vec<D> xi = particles.x[i];
       std::size_t out = pass == 1 ? cand_offsets_[i] : 0;
       for (const std::int64_t off : stencil) {
-        const auto c = static_cast<std::size_t>(key_[i] + off);
-        for (std::size_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-          const std::uint32_t j = order_[s];
-          if ((xs[s] - xi).squaredNorm() < r2max && j != i) {
+        const auto c = static_cast<std::size_t>(key[i] + off);
+        for (std::size_t s = cell_start[c]; s < cell_start[c + 1]; ++s) {
+          const std::uint32_t j = order[s];
+          if ((xs[s] - xi).squaredNorm() < r2max && j != i &&
+              !(fluid_partners_only && particles.kind[j] != Kind::Fluid)) {
             if (pass == 1) cand_index_[out] = j;
             ++out;
           }
         }
       }
-      if (pass == 0) cand_offsets_[i + 1] = out;
+      if (pass == 0) {
+        cand_offsets_[i + 1] = static_cast<std::uint32_t>(
+            std::min<std::size_t>(out, std::numeric_limits<std::uint32_t>::max()));
+        total += out;
+      }
     }
   }
   x_build_.assign(particles.x.begin(), particles.x.begin() + static_cast<std::ptrdiff_t>(nlocal));
-  offsets_.assign(nlocal + 1, 0);
+  x_build_.shrink_to_fit();
+  std::vector<std::uint32_t>(nlocal + 1, 0).swap(offsets_);
   radius_ = radius;
   cached_w_ = cached_g_ = false;
 }
@@ -118,55 +162,109 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
   const Vec<D>* x = particles.x.data();
   const std::uint32_t* cand = cand_index_.data();
   const bool cache = cache_w || cache_g;
-  // The pairs take their own size plus a little: each array grows (by an eighth) only when
-  // the candidates of the next particle might not fit. Without the w cache, W is computed
-  // into a scratch array.
-  auto room = [&](std::vector<double>& v, std::size_t need) {
-    if (v.size() < need) v.resize(need + need / 8 + 64);
-  };
-  // First guess: the candidates' share inside the support, (H / radius)^D, plus a little.
-  const std::size_t guess = static_cast<std::size_t>(
-      1.05 * static_cast<double>(cand_index_.size()) * std::pow(std::min(1.0, H / radius_), D));
-  if (index_.size() < guess) index_.resize(guess);
-  if (cache_g) room(g_, guess);
-  if (cache_w) room(w_, guess);
-  std::size_t out = 0;
-  offsets_[0] = 0;
-  for (std::size_t i = 0; i < nlocal; ++i) {
-    const std::size_t begin = cand_offsets_[i], end = cand_offsets_[i + 1];
-    const std::size_t start = out;
-    if (index_.size() < out + (end - begin))
-      index_.resize(out + (end - begin) + (out + (end - begin)) / 8 + 64);
-    std::uint32_t* out_index = index_.data();
-    const Vec<D> xi = x[i];
-    // Branch-free compaction: every candidate is written, the count advances only for pairs
-    // inside the support.
-    if (cache) {
-      r2_.resize(std::max(r2_.size(), end - begin));
-      double* r2 = r2_.data();
-      for (std::size_t k = begin; k < end; ++k) {
-        const std::uint32_t j = cand[k];
-        const double d2 = (x[j] - xi).squaredNorm();
-        out_index[out] = j;
-        r2[out - start] = d2;
-        out += d2 < H2 ? 1 : 0;
-      }
-      room(g_, out);
-      if (cache_w) room(w_, out);
-      w_scratch_.resize(std::max(w_scratch_.size(), out - start));
-      kernel.values(r2, cache_w ? w_.data() + start : w_scratch_.data(), g_.data() + start,
-                    out - start);
-    } else {
-      for (std::size_t k = begin; k < end; ++k) {
-        const std::uint32_t j = cand[k];
-        out_index[out] = j;
-        out += (x[j] - xi).squaredNorm() < H2 ? 1 : 0;
-      }
-    }
-    offsets_[i + 1] = out;
+  const std::size_t total = cand_index_.size();
+  std::size_t most = 0;  // the most candidates of one particle
+  for (std::size_t i = 0; i < nlocal; ++i)
+    most = std::max<std::size_t>(most, cand_offsets_[i + 1] - cand_offsets_[i]);
+  if (r2_.size() < most && cache) {
+    r2_.resize(most);
+    w_scratch_.resize(most);
+    g_scratch_.resize(most);
   }
+
+  // The pairs' arrays are sized from the last step's count plus 1/32; a step that needs more
+  // counts its pairs exactly and reallocates before filling (never a copy of a full array
+  // next to its grown copy: that would set the peak memory).
+  auto size_for = [&](std::size_t pairs) {
+    const std::size_t n = std::min(total, pairs + pairs / 32 + 256);
+    // The compaction below writes every candidate of a particle before it keeps the pairs.
+    grow_to(index_, std::min(total, n + most));
+    if (cache_g) grow_to(g_, n);
+    if (cache_w) grow_to(w_, n);
+  };
+  auto count_exact = [&] {
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < nlocal; ++i) {
+      const Vec<D> xi = x[i];
+      for (std::size_t k = cand_offsets_[i]; k < cand_offsets_[i + 1]; ++k)
+        pairs += (x[cand[k]] - xi).squaredNorm() < H2 ? 1 : 0;
+    }
+    return pairs;
+  };
+  if (last_pairs_ == 0 && index_.empty()) last_pairs_ = count_exact();  // a run's first
+  size_for(last_pairs_);
+
+  // Returns false (and stops) when the arrays are too short for this step's pairs.
+  auto fill = [&]() -> bool {
+    std::size_t out = 0;
+    offsets_[0] = 0;
+    std::uint32_t* out_index = index_.data();
+    for (std::size_t i = 0; i < nlocal; ++i) {
+      const std::size_t begin = cand_offsets_[i], end = cand_offsets_[i + 1];
+      const std::size_t start = out;
+      if (index_.size() < out + (end - begin)) return false;
+      const Vec<D> xi = x[i];
+      // Branch-free compaction: every candidate is written, the count advances only for
+      // pairs inside the support.
+      if (cache) {
+        double* r2 = r2_.data();
+        for (std::size_t k = begin; k < end; ++k) {
+          const std::uint32_t j = cand[k];
+          const double d2 = (x[j] - xi).squaredNorm();
+          out_index[out] = j;
+          r2[out - start] = d2;
+          out += d2 < H2 ? 1 : 0;
+        }
+        const std::size_t m = out - start;
+        if ((cache_g && g_.size() < out) || (cache_w && w_.size() < out)) return false;
+        kernel.values(r2, w_scratch_.data(), g_scratch_.data(), m);
+        if (cache_g) {
+          PairReal* gk = g_.data() + start;
+          for (std::size_t k = 0; k < m; ++k) gk[k] = static_cast<PairReal>(g_scratch_[k]);
+        }
+        if (cache_w) {
+          PairReal* wk = w_.data() + start;
+          for (std::size_t k = 0; k < m; ++k) wk[k] = static_cast<PairReal>(w_scratch_[k]);
+        }
+      } else {
+        for (std::size_t k = begin; k < end; ++k) {
+          const std::uint32_t j = cand[k];
+          out_index[out] = j;
+          out += (x[j] - xi).squaredNorm() < H2 ? 1 : 0;
+        }
+      }
+      offsets_[i + 1] = static_cast<std::uint32_t>(out);
+    }
+    last_pairs_ = out;
+    return true;
+  };
+  if (!fill()) {
+    const std::size_t pairs = count_exact();
+    release(index_);
+    release(w_);
+    release(g_);
+    size_for(pairs);
+    if (!fill()) throw std::logic_error("neighbour lists: the pairs outgrew their exact count");
+  }
+  if (!cache_w) release(w_);
+  if (!cache_g) release(g_);
   cached_w_ = cache_w;
   cached_g_ = cache_g;
+}
+
+template <int D>
+void NeighbourList<D>::release_pairs() {
+  release(index_);
+  release(w_);
+  release(g_);
+}
+
+template <int D>
+std::size_t NeighbourList<D>::bytes() const {
+  return capacity_bytes(cand_offsets_) + capacity_bytes(cand_index_) + capacity_bytes(x_build_) +
+         capacity_bytes(offsets_) + capacity_bytes(index_) + capacity_bytes(w_) +
+         capacity_bytes(g_) + capacity_bytes(r2_) + capacity_bytes(w_scratch_) +
+         capacity_bytes(g_scratch_);
 }
 
 template <int D>
@@ -180,7 +278,7 @@ double NeighbourList<D>::displacement(const Particles<D>& particles) const {
 template <int D>
 void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& grid,
                              double radius) {
-  build(particles, grid, radius, /*wall_lists=*/true);
+  build(particles, grid, radius, WallLists::All);
   index_ = cand_index_;
   offsets_ = cand_offsets_;
 }
@@ -188,7 +286,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
 template <int D>
 void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& grid,
                              const SmoothingKernel<D>& kernel) {
-  build(particles, grid, kernel.support(), /*wall_lists=*/true);
+  build(particles, grid, kernel.support(), WallLists::All);
   select(particles, kernel, /*cache_w=*/true, /*cache_g=*/true);
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -55,6 +56,15 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   MPI_Allreduce(MPI_IN_PLACE, &comm_max, 1, MPI_DOUBLE, MPI_MAX, comm);
   MPI_Allreduce(MPI_IN_PLACE, &bytes, 1, MPI_DOUBLE, MPI_SUM, comm);
   r.bytes_sent = bytes;
+  {
+    std::array<double, 4> mem{r.peak_rss, r.list_bytes, r.particle_bytes, r.peak_rss};
+    std::array<double, 4> mx{};
+    MPI_Allreduce(mem.data(), mx.data(), 3, MPI_DOUBLE, MPI_MAX, comm);
+    MPI_Allreduce(&mem[3], &r.peak_rss_total, 1, MPI_DOUBLE, MPI_SUM, comm);
+    r.peak_rss_max = mx[0];
+    r.list_bytes_max = mx[1];
+    r.particle_bytes_max = mx[2];
+  }
   r.comm_share = r.wall_seconds > 0 ? comm_max / r.wall_seconds : 0.0;
   // Load imbalance: max over mean of each rank's work — neighbour search and phases, i.e.
   // every section but communication, the reductions of integrate and diagnostics, and output.
@@ -106,6 +116,15 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   j["communication_share"] = r.comm_share;
   j["bytes_sent"] = r.bytes_sent;
   j["load_imbalance"] = r.load_imbalance;
+  // Peak resident set of all ranks together over the particles (fluid and wall): the figure
+  // issue 8 bounds (docs/benchmarks.md); the lists' and particles' peaks of the busiest rank.
+  const double n_particles = static_cast<double>(r.n_fluid + r.n_wall);
+  j["memory"] = {
+      {"peak_rss_bytes_total", r.peak_rss_total},
+      {"peak_rss_bytes_max_rank", r.peak_rss_max},
+      {"peak_rss_bytes_per_particle", n_particles > 0 ? r.peak_rss_total / n_particles : 0.0},
+      {"neighbour_list_bytes_max_rank", r.list_bytes_max},
+      {"particle_array_bytes_max_rank", r.particle_bytes_max}};
   j["max_density_error"] = r.max_density_error;
   j["final_density_error"] = b.max_density_error;
   j["energy"] = {{"kinetic", b.kinetic}, {"gravity", b.gravity}, {"potential", b.potential},
@@ -142,6 +161,12 @@ void print_report(std::FILE* out, const RunReport& r) {
                r.timer_mean[k], r.wall_seconds > 0 ? 100.0 * r.timer_max[k] / r.wall_seconds : 0.0);
   fmt::print(out, "  communication {:.1f}% of wall time, load imbalance {:.3f} (max/mean)\n",
              100.0 * r.comm_share, r.load_imbalance);
+  const double n_particles = static_cast<double>(r.n_fluid + r.n_wall);
+  fmt::print(out,
+             "  peak memory {:.1f} MB over all ranks ({:.0f} bytes per particle); busiest rank: "
+             "neighbour lists {:.1f} MB, particle arrays {:.1f} MB\n",
+             r.peak_rss_total / 1e6, n_particles > 0 ? r.peak_rss_total / n_particles : 0.0,
+             r.list_bytes_max / 1e6, r.particle_bytes_max / 1e6);
   for (const auto& [name, c] : r.counters)
     fmt::print(out, "  {:<24} mean {:.4g} per step, max {:.4g}, total {:.4g}\n", name, c.mean(),
                c.max, c.total);

@@ -28,6 +28,8 @@
 #include <sstream>
 #include <string_view>
 
+#include <malloc.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace hybridsph {
@@ -298,6 +300,10 @@ class Simulation {
           if (particles_.has(Field::Neighbours))
             for (std::size_t i = 0; i < particles_.n_local; ++i)
               particles_.neighbours[i] = static_cast<double>(neighbours_.count(i));
+          // This step's pairs are read no more (the next step selects its own): their room
+          // goes to the snapshot's buffers instead of adding to the peak (issue 8). A
+          // post-integrate phase would still read them.
+          if (!post_integrate) neighbours_.release_pairs();
           write_output(st.time, st.step);
         });
         st.next_output = case_.output.interval > 0 ? st.next_output + case_.output.interval : t_end;
@@ -341,7 +347,10 @@ class Simulation {
       }
       if (request == kStopSignal || (!ends && (interval_due || request == kWallClockDue))) {
         std::filesystem::path file;
-        timers_.time(t_out, [&] { file = save_checkpoint(); });
+        timers_.time(t_out, [&] {
+          neighbours_.release_pairs();  // as for a snapshot
+          file = save_checkpoint();
+        });
         last_checkpoint_wall = MPI_Wtime();
         if (request == kStopSignal) {
           int signal = g_stop_signal;  // the signal rank 0 saw (another rank's may differ)
@@ -613,11 +622,7 @@ class Simulation {
       throw refuse(fmt::format("its loop state cannot be read ({})", e.what()));
     }
 
-    for (const auto& phase : phases_) {
-      wall_lists_ = wall_lists_ || phase->wall_neighbours();
-      cache_w_ = cache_w_ || phase->cached_w();
-      cache_g_ = cache_g_ || phase->cached_g();
-    }
+    list_needs();
     grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
                         resolved_.support + skin_, case_.periodic);
     particles_.enable(particle_fields_);
@@ -859,6 +864,7 @@ class Simulation {
       restart_step_ = -1;
       timers_.time(t_select, [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
       pairs_ += static_cast<double>(neighbours_.total_pairs());
+      track_memory();
       return;
     }
     rebuilt_ = !lists_valid(step);
@@ -885,16 +891,33 @@ class Simulation {
     }
     timers_.time(t_select, [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
     pairs_ += static_cast<double>(neighbours_.total_pairs());
+    track_memory();
+  }
+
+  /// The largest capacities the lists and the particle arrays have held (summary "memory").
+  void track_memory() {
+    list_bytes_ = std::max(list_bytes_, static_cast<double>(neighbours_.bytes()));
+    particle_bytes_ = std::max(particle_bytes_, static_cast<double>(particles_.bytes()));
+  }
+  /// What the phases read of the lists: walls' lists (none, fluid partners, all) and the
+  /// per-pair kernel values (issue 8: memory is spent only on what some phase reads).
+  void list_needs() {
+    wall_lists_ = WallLists::None;
+    for (const auto& phase : phases_) {
+      if (phase->wall_neighbours()) {
+        const WallLists mine =
+            phase->wall_fluid_partners_only() ? WallLists::FluidPartners : WallLists::All;
+        wall_lists_ = std::max(wall_lists_, mine);
+      }
+      cache_w_ = cache_w_ || phase->cached_w();
+      cache_g_ = cache_g_ || phase->cached_g();
+    }
   }
   // --- end of the neighbour search -----------------------------------------------------------
 
   void set_up_domain() {
     skin_ = options_.skin * resolved_.support;
-    for (const auto& phase : phases_) {
-      wall_lists_ = wall_lists_ || phase->wall_neighbours();
-      cache_w_ = cache_w_ || phase->cached_w();
-      cache_g_ = cache_g_ || phase->cached_g();
-    }
+    list_needs();
     // Cells as wide as the candidate radius: all candidates lie in the 3^D stencil.
     grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
                         resolved_.support + skin_, case_.periodic);
@@ -908,8 +931,18 @@ class Simulation {
       share_work.push_back(work_of(s.kind));
     });
     decomposition_ = decompose(share, share_work);
-    // Second pass: keep what this rank owns.
+    std::vector<Vec<D>>().swap(share);
+    std::vector<int>().swap(share_work);
+    // Second pass: count what this rank owns, so that its arrays take their exact size (no
+    // growth by doubling); third pass: keep it.
+    std::size_t owned = 0;
+    generate_scene(case_, [&](const SeedParticle& s) {
+      Vec<D> x = from3<D>(s.x);
+      grid_.wrap(x);
+      if (decomposition_.owner(grid_.owning_cell(x)) == rank_) ++owned;
+    });
     particles_.enable(particle_fields_);
+    particles_.reserve(owned);
     generate_scene(case_, [&](const SeedParticle& s) {
       Vec<D> x = from3<D>(s.x);
       grid_.wrap(x);
@@ -934,7 +967,7 @@ class Simulation {
   /// slabs (docs/scaling.md).
   int work_of(Kind kind) const {
     if (kind == Kind::Fluid) return kFluidWork;
-    return wall_lists_ ? kWallListWork : kWallWork;
+    return wall_lists_ != WallLists::None ? kWallListWork : kWallWork;
   }
   std::vector<int> work_of(const std::vector<Kind>& kinds) const {
     std::vector<int> work(kinds.size());
@@ -1119,6 +1152,11 @@ class Simulation {
       r.decomposition += ", re-cut " + std::to_string(rebalances_) + " time" +
                          (rebalances_ > 1 ? "s" : "") + " to balance";
     r.counters = counters_.series();
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    r.peak_rss = 1024.0 * static_cast<double>(usage.ru_maxrss);  // kB on Linux
+    r.list_bytes = list_bytes_;
+    r.particle_bytes = particle_bytes_;
     r.first = first;
     r.last = state_.last;
     r.max_density_error = max_density_error;
@@ -1149,9 +1187,11 @@ class Simulation {
   Vec<D> watch_margin_ = Vec<D>::Zero();  ///< watchdog: how far outside the domain, per axis
   StepCounters counters_;
   double pairs_ = 0.0;
+  double list_bytes_ = 0.0, particle_bytes_ = 0.0;  ///< peaks (track_memory())
   // Neighbour search (issue 8).
   double skin_ = 0.0;  ///< Verlet skin [m]
-  bool wall_lists_ = false, cache_w_ = false, cache_g_ = false;
+  WallLists wall_lists_ = WallLists::None;
+  bool cache_w_ = false, cache_g_ = false;
   bool rebuilt_ = false;
   std::int64_t next_balance_ = kBalanceInterval, next_sort_ = 0;
   std::vector<Vec<D>> restart_build_;        ///< a restart's list build positions (first step only)
@@ -1224,6 +1264,12 @@ Case restart_case(const std::filesystem::path& checkpoint, std::vector<std::stri
 }
 
 int run_case(MPI_Comm comm, const Case& c, const RunOptions& options) {
+  // Arrays from 256 KiB up get their own pages (glibc's default raises this threshold to the
+  // largest block freed so far, up to 32 MB, after which the lists' and the snapshots' large
+  // arrays come from the heap and their freed room is not returned: measured 81 MB against
+  // 68 MB peak resident set on the 3D dam break, docs/benchmarks.md). Speed is unaffected: the
+  // large arrays are allocated on list builds and snapshots only.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);
   check_memory(c, ranks, memory_bound_per_rank(comm, options));

@@ -28,14 +28,34 @@
 
 namespace hybridsph {
 
+/// The real type of the per-pair kernel cache (W and dW/dr / r). float unless the build sets
+/// HYBRIDSPH_PAIR_DOUBLE (CMake option of that name): the values are computed in double and
+/// rounded once when stored (relative error <= 2^-24), positions and every sum stay double.
+/// Chosen by measurement (docs/benchmarks.md, "Float or double").
+#ifdef HYBRIDSPH_PAIR_DOUBLE
+using PairReal = double;
+#else
+using PairReal = float;
+#endif
+
+/// Which wall particles get lists: none, or with their fluid partners only (a sum over a
+/// wall's fluid neighbours, e.g. the Adami wall pressure), or with every partner.
+enum class WallLists : std::uint8_t { None = 0, FluidPartners = 1, All = 2 };
+
 template <int D>
 class NeighbourList {
  public:
-  /// Candidates: for every local particle (walls only with `wall_lists`), all particles closer
-  /// than `radius`, excluding itself. `grid` gives the cell alignment and edge (>= radius).
+  /// Candidates: for every local particle (walls as `walls` says), all particles closer than
+  /// `radius`, excluding itself. `grid` gives the cell alignment and edge (>= radius).
   /// Remembers the local positions for displacement(). Call select() before reading pairs.
+  /// Every array is allocated at its exact size (counted first); the build's scratch and the
+  /// last step's pairs are released, so a build never holds two generations of lists.
   void build(const Particles<D>& particles, const CellGrid<D>& grid, double radius,
-             bool wall_lists);
+             WallLists walls);
+  void build(const Particles<D>& particles, const CellGrid<D>& grid, double radius,
+             bool wall_lists) {
+    build(particles, grid, radius, wall_lists ? WallLists::All : WallLists::None);
+  }
 
   /// The pairs of this step: the candidates closer than the kernel's support at the current
   /// positions, with W(r) cached when `cache_w` and dW/dr / r when `cache_g`.
@@ -61,8 +81,8 @@ class NeighbourList {
   /// kernel cache, w(k) = W(r) and g(k) = dW/dr / r, so grad_i W = g(k) * (x_i - x_j).
   std::size_t offset(std::size_t i) const { return offsets_[i]; }
   std::uint32_t index(std::size_t k) const { return index_[k]; }
-  double w(std::size_t k) const { return w_[k]; }
-  double g(std::size_t k) const { return g_[k]; }
+  double w(std::size_t k) const { return static_cast<double>(w_[k]); }
+  double g(std::size_t k) const { return static_cast<double>(g_[k]); }
 
   /// Calls f(j, k) for every pair k of particle i (neighbour j), in list order: the one pair
   /// loop of the code, so that sums keep the order the determinism rule needs.
@@ -78,23 +98,27 @@ class NeighbourList {
   std::size_t total_candidates() const { return cand_index_.size(); }
   bool cached_w() const { return cached_w_; }
   bool cached_g() const { return cached_g_; }
+  /// Frees this step's pairs (index, W, dW/dr / r; the offsets and counts stay) once no phase
+  /// reads them any more: the next select() rebuilds them. The candidates stay.
+  void release_pairs();
+  /// Bytes the lists hold now (capacities of every array, scratch included).
+  std::size_t bytes() const;
 
  private:
-  // Candidates (Verlet lists) and the local positions at their build.
-  std::vector<std::size_t> cand_offsets_;
+  // Candidates (Verlet lists) and the local positions at their build. Offsets are 32-bit:
+  // build() refuses more than 2^32 - 1 candidates on one rank.
+  std::vector<std::uint32_t> cand_offsets_;
   std::vector<std::uint32_t> cand_index_;
   std::vector<Vec<D>> x_build_;
   double radius_ = 0.0;
-  // The pairs of this step (the arrays hold a little more than offsets_.back()).
-  std::vector<std::size_t> offsets_;
+  // The pairs of this step (the arrays hold a little more than offsets_.back(): grown to an
+  // estimate of the step's count, never by doubling).
+  std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> index_;
-  std::vector<double> w_, g_;
-  std::vector<double> r2_, w_scratch_;  ///< one particle's r^2 and (uncached) W
+  std::vector<PairReal> w_, g_;
+  std::vector<double> r2_, w_scratch_, g_scratch_;  ///< one particle's r^2, W, dW/dr / r
+  std::size_t last_pairs_ = 0;                      ///< the pair count of the last select()
   bool cached_w_ = false, cached_g_ = false;
-  // Scratch kept between builds to avoid reallocations.
-  std::vector<std::int64_t> key_;
-  std::vector<std::uint32_t> order_;
-  std::vector<std::size_t> cell_start_, fill_;
 };
 
 }  // namespace hybridsph

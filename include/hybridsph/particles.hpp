@@ -99,7 +99,38 @@ class Particles {
     resize(size());
   }
 
+  /// Capacity for n particles in every enabled array, exactly (std::vector's own growth would
+  /// double it: up to half of the particle storage would be slack).
+  void reserve(std::size_t n) {
+    x.reserve(n);
+    v.reserve(n);
+    m.reserve(n);
+    id.reserve(n);
+    kind.reserve(n);
+    for_each_optional([&](Field f) {
+      if (is_vector_field(f))
+        vec(f).reserve(n);
+      else
+        scalar(f).reserve(n);
+    });
+  }
+
+  /// Bytes the particle arrays hold (capacities).
+  std::size_t bytes() const {
+    std::size_t b = x.capacity() * sizeof(Vec<D>) + v.capacity() * sizeof(Vec<D>) +
+                    m.capacity() * sizeof(double) + id.capacity() * sizeof(std::int64_t) +
+                    kind.capacity() * sizeof(Kind);
+    optional_fields().for_each([&](Field f) {
+      b += is_vector_field(f) ? vec(f).capacity() * sizeof(Vec<D>)
+                              : scalar(f).capacity() * sizeof(double);
+    });
+    return b;
+  }
+
+  /// Resizes every enabled array; growing beyond the capacity reserves n + n / 32 (ghosts
+  /// and migrants arrive in batches: a little room, never a doubling).
   void resize(std::size_t n) {
+    if (n > x.capacity() && n > 64) reserve(n + n / 32);
     x.resize(n, Vec<D>::Zero());
     v.resize(n, Vec<D>::Zero());
     m.resize(n, 0.0);
@@ -220,7 +251,7 @@ class Particles {
   void permute_locals(const std::vector<std::size_t>& order) {
     drop_ghosts();
     auto apply = [&](auto& field) {
-      auto copy = field;
+      auto copy = field;  // one array's copy at a time, of its exact size
       for (std::size_t k = 0; k < order.size(); ++k) field[k] = copy[order[k]];
     };
     apply(x);

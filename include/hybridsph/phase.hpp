@@ -86,6 +86,11 @@ class Phase {
   /// neighbours, e.g. PCISPH's extrapolated wall pressure). Walls get lists only if some phase
   /// says so; as neighbours of fluid particles they are always listed. The safe default is yes.
   virtual bool wall_neighbours() const { return true; }
+  /// With wall_neighbours(): whether the phase reads only the fluid partners in a wall's list
+  /// (the Adami wall pressure: a sum over the fluid around a wall). If every phase that reads
+  /// walls' lists says so, walls list their fluid neighbours only (a wall's wall partners are
+  /// most of its list and the walls outnumber the fluid). The safe default is no.
+  virtual bool wall_fluid_partners_only() const { return false; }
   /// Whether the phase reads the kernel values cached per pair: W (NeighbourList::w) and
   /// dW/dr / r (NeighbourList::g). Each is cached only if some phase says so; a value only one
   /// phase needs is better computed there. The safe default is yes.

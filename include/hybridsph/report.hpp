@@ -59,6 +59,10 @@ struct RunReport {
   std::vector<std::string> timer_names;
   std::vector<double> timer_seconds, timer_max, timer_mean;
   double comm_seconds = 0.0, comm_share = 0.0, load_imbalance = 1.0, bytes_sent = 0.0;
+  /// Memory (this rank's on entry to write_summary(); there reduced over ranks): peak resident
+  /// set (getrusage), and the peaks of the neighbour lists' and the particle arrays' capacities.
+  double peak_rss = 0.0, list_bytes = 0.0, particle_bytes = 0.0;
+  double peak_rss_max = 0.0, peak_rss_total = 0.0, list_bytes_max = 0.0, particle_bytes_max = 0.0;
   Diagnostics first, last;
   std::map<std::string, StepCounters::Series> counters;
   double max_density_error = 0.0;

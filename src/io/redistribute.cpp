@@ -103,31 +103,42 @@ BlockRows redistribute(MPI_Comm comm, const SnapshotGroup& group) {
   BlockRows out;
   out.block = block_of(group.global_count, nranks, comm_rank(comm));
   const auto count = static_cast<std::size_t>(out.block.count);
+
+  // The send buffer lives only until the rows arrived, and the block is allocated after it:
+  // at most two copies of the group besides the group itself (memory, issue 8).
+  std::vector<std::int64_t> ids;
+  std::vector<double> values;
+  std::vector<int> recv_rows(static_cast<std::size_t>(nranks), 0);
+  {
+    SendBuffer send = pack_by_destination(group, nranks);
+    MPI_Alltoall(send.rows.data(), 1, MPI_INT, recv_rows.data(), 1, MPI_INT, comm);
+    const std::int64_t received = std::accumulate(recv_rows.begin(), recv_rows.end(), 0LL);
+    agree(comm, received == out.block.count
+                    ? std::string()
+                    : fmt::format("group '{}': {} rows arrived for the ids [{}, {}): ids are "
+                                  "missing or passed more than once",
+                                  group.name, received, out.block.begin,
+                                  out.block.begin + out.block.count));
+    if (nranks == 1) {  // the rows are this rank's own: no copy through MPI
+      ids = std::move(send.id);
+      values = std::move(send.values);
+    } else {
+      const std::vector<int> send_off = exclusive_scan(send.rows);
+      const std::vector<int> recv_off = exclusive_scan(recv_rows);
+      ids.resize(count);
+      MPI_Alltoallv(send.id.data(), send.rows.data(), send_off.data(), MPI_INT64_T, ids.data(),
+                    recv_rows.data(), recv_off.data(), MPI_INT64_T, comm);
+      values.resize(count * static_cast<std::size_t>(width));
+      MPI_Alltoallv(send.values.data(), scaled(send.rows, width).data(),
+                    scaled(send_off, width).data(), MPI_DOUBLE, values.data(),
+                    scaled(recv_rows, width).data(), scaled(recv_off, width).data(), MPI_DOUBLE,
+                    comm);
+    }
+  }
   out.id.assign(count, -1);
   out.rank.assign(count, -1);
   for (const auto& field : group.fields)
     out.fields.emplace_back(count * static_cast<std::size_t>(field.ncomp), 0.0);
-
-  const SendBuffer send = pack_by_destination(group, nranks);
-  std::vector<int> recv_rows(static_cast<std::size_t>(nranks), 0);
-  MPI_Alltoall(send.rows.data(), 1, MPI_INT, recv_rows.data(), 1, MPI_INT, comm);
-  const std::int64_t received = std::accumulate(recv_rows.begin(), recv_rows.end(), 0LL);
-  agree(comm, received == out.block.count
-                  ? std::string()
-                  : fmt::format("group '{}': {} rows arrived for the ids [{}, {}): ids are "
-                                "missing or passed more than once",
-                                group.name, received, out.block.begin,
-                                out.block.begin + out.block.count));
-
-  const std::vector<int> send_off = exclusive_scan(send.rows);
-  const std::vector<int> recv_off = exclusive_scan(recv_rows);
-  std::vector<std::int64_t> ids(count);
-  MPI_Alltoallv(send.id.data(), send.rows.data(), send_off.data(), MPI_INT64_T, ids.data(),
-                recv_rows.data(), recv_off.data(), MPI_INT64_T, comm);
-  std::vector<double> values(count * static_cast<std::size_t>(width));
-  MPI_Alltoallv(send.values.data(), scaled(send.rows, width).data(), scaled(send_off, width).data(),
-                MPI_DOUBLE, values.data(), scaled(recv_rows, width).data(),
-                scaled(recv_off, width).data(), MPI_DOUBLE, comm);
   place_rows(group, ids, values, recv_rows, out);
   return out;
 }

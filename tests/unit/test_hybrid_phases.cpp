@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 namespace hybridsph {
@@ -154,8 +155,11 @@ TEST(HybridDensityTest, ZeroDisplacementIsSummationDensity) {
   density.run(ctx);
   std::vector<double> reference(rig.p.size());
   summation_density(rig.p, rig.nl, rig.W, reference);
+  // The reference sums the list's cached W, rounded to PairReal (float by default): each
+  // positive term within half an ulp, 2^-24 relative, so the sum too (plus double rounding).
+  const double tol = 0.5 * std::numeric_limits<PairReal>::epsilon() + 1e-12;
   for (std::size_t i = 0; i < rig.p.size(); ++i)
-    EXPECT_NEAR(rig.p.rho[i], reference[i], 1e-12 * reference[i]);
+    EXPECT_NEAR(rig.p.rho[i], reference[i], tol * reference[i]);
 }
 
 TEST(HybridViscosityTest, GalileanInvariantAndAntisymmetric) {

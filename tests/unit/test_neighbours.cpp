@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -137,8 +138,12 @@ TEST(NeighbourTest, VerletPairsMatchAFreshSearchAfterMotion) {
     nl.for_each(static_cast<std::size_t>(i), [&](std::uint32_t j, std::size_t k) {
       found.insert(p.id[j]);
       const double r = (p.x[static_cast<std::size_t>(i)] - p.x[j]).norm();
-      EXPECT_NEAR(nl.w(k), W.W(r), 1e-12 * W.W(0.0));
-      EXPECT_NEAR(nl.g(k), W.dWdr(r) / r, 1e-9 * std::abs(W.dWdr(0.5 * H) / (0.5 * H)));
+      // The cache holds PairReal (float by default): within half an ulp of the value.
+      const double half_ulp = 0.5 * std::numeric_limits<PairReal>::epsilon();
+      EXPECT_NEAR(nl.w(k), W.W(r), half_ulp * W.W(r) + 1e-12 * W.W(0.0));
+      EXPECT_NEAR(
+          nl.g(k), W.dWdr(r) / r,
+          half_ulp * std::abs(W.dWdr(r) / r) + 1e-9 * std::abs(W.dWdr(0.5 * H) / (0.5 * H)));
     });
     if (p.kind[i] == Kind::Fluid)
       for (int j = 0; j < n; ++j)
@@ -147,6 +152,34 @@ TEST(NeighbourTest, VerletPairsMatchAFreshSearchAfterMotion) {
     total += expected.size();
   }
   EXPECT_GT(total, static_cast<std::size_t>(n));
+}
+
+// Walls with their fluid partners only (WallLists::FluidPartners, for the Adami wall pressure):
+// a wall's list is its full list without the walls, in the same order; fluid lists are whole.
+TEST(NeighbourTest, WallListsWithFluidPartnersOnly) {
+  const double L = 1.0, H = 0.1;
+  const int n = 1200;
+  Particles<3> p = random_particles<3>(n, L, 13u);
+  for (int i = 0; i < n; i += 3) p.kind[i] = Kind::Wall;
+  const CellGrid<3> grid(Vec<3>::Zero(), Vec<3>::Constant(L), H, {false, false, false});
+  const SmoothingKernel<3> W(KernelKind::Cubic, H);
+  NeighbourList<3> all, fluid_only;
+  all.build(p, grid, H, WallLists::All);
+  fluid_only.build(p, grid, H, WallLists::FluidPartners);
+  all.select(p, W, false, false);
+  fluid_only.select(p, W, false, false);
+  std::size_t wall_pairs = 0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+    std::vector<std::uint32_t> expected, got;
+    all.for_each(i, [&](std::uint32_t j, std::size_t) {
+      if (p.kind[i] == Kind::Fluid || p.kind[j] == Kind::Fluid) expected.push_back(j);
+    });
+    fluid_only.for_each(i, [&](std::uint32_t j, std::size_t) { got.push_back(j); });
+    EXPECT_EQ(got, expected) << "particle " << i;
+    if (p.kind[i] == Kind::Wall) wall_pairs += got.size();
+  }
+  EXPECT_GT(wall_pairs, 0u);
+  EXPECT_LT(fluid_only.total_pairs(), all.total_pairs());
 }
 
 }  // namespace

@@ -87,6 +87,11 @@ std::vector<SnapshotGroup> snapshot_groups(const Particles<D>& p,
       else
         columns.push_back({nullptr, &p.scalar(*f.field)});
     }
+    // Exact sizes (push_back's doubling would leave up to half of each column as slack).
+    const auto rows = static_cast<std::size_t>(
+        std::count(p.kind.begin(), p.kind.begin() + static_cast<std::ptrdiff_t>(p.n_local), kind));
+    g.id.reserve(rows);
+    for (auto& field : g.fields) field.data.reserve(rows * static_cast<std::size_t>(field.ncomp));
     for (std::size_t i = 0; i < p.n_local; ++i) {
       if (p.kind[i] != kind) continue;
       g.id.push_back(p.id[i]);

@@ -356,6 +356,8 @@ class DfsphDivergencePhase : public Phase<D> {
   explicit DfsphDivergencePhase(std::shared_ptr<DfsphSolver<D>> solver)
       : solver_(std::move(solver)) {}
   std::string name() const override { return "dfsph-divergence"; }
+  /// The walls' pressure sums over their fluid partners only (wall_pressure()).
+  bool wall_fluid_partners_only() const override { return true; }
   /// Positions fresh, before any force: it corrects the velocities the forces then see.
   Hook hook() const override { return Hook::PreForce; }
   /// The solves send their own fresh P and v to the ghosts (ctx.refresh_ghosts).
@@ -382,6 +384,7 @@ class DfsphDensityPhase : public Phase<D> {
  public:
   explicit DfsphDensityPhase(std::shared_ptr<DfsphSolver<D>> solver) : solver_(std::move(solver)) {}
   std::string name() const override { return "dfsph-density"; }
+  bool wall_fluid_partners_only() const override { return true; }
   /// Every non-pressure force of the step known (v* = v + dt a_nonp).
   Hook hook() const override { return Hook::PressureSolve; }
   FieldSet reads() const override { return {}; }

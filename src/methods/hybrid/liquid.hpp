@@ -130,6 +130,9 @@ class LiquidPairForce : public Phase<D> {
  public:
   explicit LiquidPairForce(std::shared_ptr<const LiquidPairs> pairs) : pairs_(std::move(pairs)) {}
   std::string name() const override { return pairs_->use_core ? "core+cohesion" : "cohesion"; }
+  bool wall_neighbours() const override { return false; }  // fluid i only
+  bool cached_w() const override { return false; }
+  bool cached_g() const override { return false; }
   FieldSet fields() const override { return {Field::Acceleration}; }
   void run(StepContext<D>& ctx) override {
     auto& p = ctx.particles;
@@ -166,6 +169,12 @@ class EosDisplacementPressure : public Phase<D> {
   EosDisplacementPressure(double rho0, double K, double beta1)
       : rho0_(rho0), K_(K), beta1_(beta1) {}
   std::string name() const override { return "density(newmark)+eos"; }
+  /// A wall's density (its own list) is read by no phase of the eos reading (the pressure
+  /// force and the viscosity give a wall the fluid particle's values); the kernel is
+  /// evaluated at the displaced positions, not cached.
+  bool wall_neighbours() const override { return false; }
+  bool cached_w() const override { return false; }
+  bool cached_g() const override { return false; }
   FieldSet fields() const override {
     return {Field::Density, Field::Pressure, Field::Displacement, Field::AccelPrev,
             Field::Acceleration};

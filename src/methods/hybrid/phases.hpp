@@ -124,6 +124,9 @@ class IncompressibilityClamp : public Phase<D> {
         n_fluid_(static_cast<double>(n_fluid)),
         gravity_(gravity) {}
   std::string name() const override { return "clamp"; }
+  bool wall_neighbours() const override { return false; }  // fluid i only
+  bool cached_w() const override { return false; }
+  bool cached_g() const override { return false; }
   FieldSet fields() const override { return {Field::Energy, Field::Clamped}; }
   /// The moved positions and velocities must reach the ghosts before later phases read them.
   FieldSet refresh_after() const override { return {Field::Position, Field::Velocity}; }

@@ -72,6 +72,8 @@ class PcisphPressure : public Phase<D> {
   /// wall_pressure() sums over each wall particle's fluid neighbours; the kernel is evaluated
   /// at the predicted positions, never read from the cache.
   bool wall_neighbours() const override { return true; }
+  /// The walls' pressure sums over their fluid partners only (extrapolated_wall_pressure).
+  bool wall_fluid_partners_only() const override { return true; }
   bool cached_w() const override { return false; }
   bool cached_g() const override { return false; }
   /// The loop sends its own fresh p and x* - x to the ghosts (ctx.refresh_ghosts); the values

@@ -112,6 +112,9 @@ class DampedViscosity : public Phase<D> {
   /// h in chi).
   DampedViscosity(double nu, double h, double H) : nu_(nu), h_(h), H_(H) {}
   std::string name() const override { return "viscosity(damped)"; }
+  bool wall_neighbours() const override { return false; }
+  bool cached_w() const override { return false; }
+  bool cached_g() const override { return false; }  // positions may have moved (clamp)
   FieldSet reads() const override { return {Field::Density}; }
   FieldSet fields() const override { return {Field::Density, Field::Acceleration}; }
   void run(StepContext<D>& ctx) override {
