@@ -177,8 +177,10 @@ def splishsplash_worker(method, end, out):
 # Runs
 # --------------------------------------------------------------------------------------------
 def timed(cmd, out, env=None):
-    """Runs cmd under /usr/bin/time; returns (max RSS in bytes, user + sys seconds)."""
-    tfile = os.path.join(out, "time.txt")
+    """Runs cmd under /usr/bin/time; returns (max RSS in bytes, user + sys seconds). The time
+    file sits next to `out`, not in it (hybridsph refuses an output folder holding other
+    files)."""
+    tfile = os.path.normpath(out) + ".time.txt"
     subprocess.run(["/usr/bin/time", "-f", "%M %U %S", "-o", tfile] + cmd, env=env, check=True)
     rss_kb, user, sys_s = open(tfile).read().split()[-3:]
     return int(rss_kb) * 1024, float(user) + float(sys_s)

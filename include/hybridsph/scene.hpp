@@ -43,10 +43,12 @@ Resolved resolve(const Case& c);
 /// generating it: cheap for any size, used to refuse a scene before anything is allocated.
 double estimate_particles(const Case& c);
 
-/// Memory per particle (fluid or wall) of a run, measured on the 3D and 2D dam breaks
-/// (peak resident set net of the process's baseline, docs/benchmarks.md); the estimate behind
-/// the memory check of a run.
-inline constexpr double kBytesPerParticle = 1400.0;
+/// Memory per particle (fluid or wall) of a run: peak resident set net of the process's
+/// baseline, measured on the 3D dam break at 96,350 particles (docs/benchmarks.md, "Memory per
+/// particle"): 490 (WCSPH) to 564 B (DFSPH, the hybrid's eos reading) on the initial lattice,
+/// WCSPH 504 B later in the flow; rounded up to 600 B. The estimate behind the memory check
+/// of a run (--max-memory).
+inline constexpr double kBytesPerParticle = 600.0;
 
 /// Warnings about resolved numbers (a fixed dt above the CFL step), formatted like the parser's.
 std::vector<std::string> resolved_warnings(const Case& c, const Resolved& r);
