@@ -58,7 +58,11 @@ VPY = os.path.join(VENV, "bin", "python")
 DOC = os.path.join(ROOT, "docs", "benchmarks.md")
 PLOT = os.path.join(ROOT, "docs", "bench_dam_break_3d.png")
 GLDISPATCH = "/usr/lib/x86_64-linux-gnu/libGLdispatch.so.0"
-SAMPLE = 0.01  # density samples every SAMPLE simulated seconds
+SAMPLE = 0.01  # density samples every SAMPLE simulated seconds (end / 4 for a shorter run)
+
+
+def sample_interval(end):
+    return min(SAMPLE, end / 4)
 BEGIN, END = "<!-- bench.py: begin -->", "<!-- bench.py: end -->"
 
 # The scene of cases/dam_break_3d.yaml (kept in step with it by hand).
@@ -142,7 +146,8 @@ def splishsplash_worker(method, end, out):
     base.init(sceneFile=scene, useGui=False, initialPause=False, stopAt=end, outputDir=out,
               useCache=False)
     base.setValueFloat(base.STOP_AT, end)
-    st = {"calls": 0, "samples": [], "next": SAMPLE, "sampling": 0.0}
+    sample = sample_interval(end)
+    st = {"calls": 0, "samples": [], "next": sample, "sampling": 0.0}
 
     def step():
         now = time.perf_counter()
@@ -161,7 +166,7 @@ def splishsplash_worker(method, end, out):
             rho = np.frombuffer(fm.getFieldBuffer("density"), dtype=np.float32, count=st["n"])
             err = np.clip(rho / fm.getDensity0() - 1.0, 0.0, None)
             st["samples"].append((t, float(err.mean()), float(err.max())))
-            st["next"] += SAMPLE
+            st["next"] += sample
             st["sampling"] += time.perf_counter() - now
 
     base.setTimeStepCB(step)
@@ -206,7 +211,7 @@ def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None):
     env = dict(env, OMPI_MCA_mpi_yield_when_idle="1") if ranks > 1 else env
     cmd = ["taskset", "-c", cores, "mpirun", "--bind-to", "none", "-np", str(ranks), binary, CASE,
            "--output", out, "--quiet", "--set", f"time.end={end}", "--set", f"method.type={method}",
-           "--set", f"output.interval={SAMPLE}"]
+           "--set", f"output.interval={sample_interval(end)}"]
     if method == "hybrid" and label != "before":
         cmd += ["--set", "method.reading=eos"]  # the liquid reading (the default, said explicitly)
     if skin is not None:
@@ -493,7 +498,7 @@ def main():
             "process tree, set-up and mpirun included; SPlisHSPlasH: process time of the stepping "
             "loop); compare ratios within one run.", "",
             f"Density error: compression max((rho - rho0) / rho0, 0) of the fluid, sampled every "
-            f"{SAMPLE} s of simulated time (mean over particles, then over samples; max over samples). "
+            f"{sample_interval(args.end):g} s of simulated time (mean over particles, then over samples; max over samples). "
             "Memory: peak RSS (/usr/bin/time) over fluid + wall particles, 1-rank runs; net = minus "
             f"the process's baseline (hybridsph --version: {hyb_base / 2**20:.0f} MB"
             + (f"; python importing pysplishsplash: {sph_base / 2**20:.0f} MB" if sph_base else "")
