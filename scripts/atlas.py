@@ -87,7 +87,7 @@ class Problem:
 
 
 class Sod(Problem):
-    key, title = "sod", "Sod shock tube, equal masses (cases/atlas/sod_anchor.yaml)"
+    key, title = "sod", "Sod shock tube, equal masses (cases/sod_equal_mass.yaml)"
     error_name = "L1(rho)"
     reference = ("exact Riemann solution (Toro 2009 ch. 4, star state checked against "
                  "../shared/reference/README.md); L1 = mean |rho - rho_exact| over the particles "
@@ -100,10 +100,15 @@ class Sod(Problem):
     def resolutions(self):
         return [1, 2, 4] if self.args.quick else [1, 2, 4, 8]
 
+    # The gas room's tube (closed ends, adaptive h, masses rho dx / (the density a uniform chain
+    # sums at H = 2.4 dx), so that both states start at their densities: tests/physics/test_sod.cpp
+    # builds the same overrides). The mass scales as dx, 1/k.
+    MASS_K1 = 0.0012477535301668803  # cases/sod_equal_mass.yaml
+
     def case_and_sets(self, k, tmp):
-        return os.path.join(CASES, "atlas", "sod_anchor.yaml"), [
+        return os.path.join(CASES, "sod_equal_mass.yaml"), [
             f"resolution.dx={1 / (100 * k)!r}", f"fluid[0].dx={1 / (800 * k)!r}",
-            f"fluid[0].mass={1 / (800 * k)!r}", f"fluid[1].mass={1 / (800 * k)!r}"]
+            f"fluid[0].mass={self.MASS_K1 / k!r}", f"fluid[1].mass={self.MASS_K1 / k!r}"]
 
     def h(self, k):
         return 1.0 / k

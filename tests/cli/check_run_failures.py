@@ -126,10 +126,12 @@ def main():
     dam = os.path.join(os.path.abspath(args.cases), "dam_break_2d.yaml")
     good = os.path.join(here, "good.yaml")
     try:
-        # A fixed dt 96 times the CFL step: particles leave the tank within three steps.
+        # A fixed dt 96 times the CFL step: within three steps particles are driven into the
+        # walls, whose force (docs/method.md, "Walls") books the energy that the energy watchdog
+        # sees at step 2 (before the wall force, particles left the tank at step 3).
         check_diverged(c, "diverged_dt", dam, ["--set", "time.dt=0.01", "--set", "time.end=0.1",
                                               "--set", "output.interval=0.01"],
-                       "left the domain")
+                       "the run diverged at step 2")
         # The paper's hybrid reading with eta = 1e-6: its pair potential is a million times too stiff for the
         # CFL step of its own c0 and gains energy from the first steps.
         check_diverged(c, "diverged_energy", dam,

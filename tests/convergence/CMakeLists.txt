@@ -20,7 +20,7 @@ function(convergence_test name check)
                                           PROCESSORS 2 TIMEOUT ${timeout})
 endfunction()
 
-# Sod, classical flavour: L1(rho) at k = 1, 2, 4 (full: 1, 2, 4, 8) of cases/atlas/sod_anchor.yaml,
+# Sod, classical flavour: L1(rho) at k = 1, 2, 4 (full: 1, 2, 4, 8) of cases/sod_equal_mass.yaml,
 # observed order >= 0.8 (issue 11).
 convergence_test(convergence_sod sod)
 convergence_test(convergence_sod_full sod SLOW ARGS --full)
