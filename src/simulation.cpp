@@ -1047,9 +1047,11 @@ class Simulation {
     if (kind == Kind::Fluid) return kFluidWork;
     return wall_lists_ != WallLists::None ? kWallListWork : kWallWork;
   }
-  std::vector<int> work_of(const std::vector<Kind>& kinds) const {
-    std::vector<int> work(kinds.size());
-    for (std::size_t i = 0; i < kinds.size(); ++i) work[i] = work_of(kinds[i]);
+  /// The work of the first `n` of `kinds` (all of them by default).
+  std::vector<int> work_of(const std::vector<Kind>& kinds,
+                           std::size_t n = std::numeric_limits<std::size_t>::max()) const {
+    std::vector<int> work(std::min(n, kinds.size()));
+    for (std::size_t i = 0; i < work.size(); ++i) work[i] = work_of(kinds[i]);
     return work;
   }
   static constexpr int kFluidWork = 8, kWallListWork = 4, kWallWork = 1;
@@ -1069,8 +1071,7 @@ class Simulation {
   /// computes them.
   void rebalance() {
     if (nranks_ == 1) return;
-    const std::vector<int> work = work_of(
-        std::vector<Kind>(particles_.kind.begin(), particles_.kind.begin() + particles_.n_local));
+    const std::vector<int> work = work_of(particles_.kind, particles_.n_local);
     long long counts[2] = {0, 0};
     for (int w : work) counts[0] += w;
     counts[1] = counts[0];
@@ -1139,15 +1140,16 @@ class Simulation {
     if (case_.time.dt) return *case_.time.dt;
     double limit = std::numeric_limits<double>::infinity();  // the phases' own limits
     for (const auto& phase : phases_) limit = std::min(limit, phase->time_step_limit());
-    MPI_Allreduce(MPI_IN_PLACE, &limit, 1, MPI_DOUBLE, MPI_MIN, comm_);
-    if (std::isfinite(limit)) return std::min(limit, resolved_.dt_max);
-    std::array<double, 2> vmax_amax{0.0, 0.0};
+    // One reduction for all three: the phases' limit enters the MAX negated.
+    std::array<double, 3> vmax_amax{0.0, 0.0, -limit};
     for (std::size_t i = 0; i < particles_.n_local; ++i) {
       if (particles_.kind[i] != Kind::Fluid) continue;
       vmax_amax[0] = std::max(vmax_amax[0], particles_.v[i].norm());
       vmax_amax[1] = std::max(vmax_amax[1], particles_.a[i].norm());
     }
-    MPI_Allreduce(MPI_IN_PLACE, vmax_amax.data(), 2, MPI_DOUBLE, MPI_MAX, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, vmax_amax.data(), 3, MPI_DOUBLE, MPI_MAX, comm_);
+    limit = -vmax_amax[2];
+    if (std::isfinite(limit)) return std::min(limit, resolved_.dt_max);
     const double h = resolved_.smoothing;
     double dt = case_.time.cfl * h / (resolved_.c0 + vmax_amax[0]);
     if (vmax_amax[1] > 0) dt = std::min(dt, case_.time.cfl * std::sqrt(h / vmax_amax[1]));
