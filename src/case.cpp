@@ -565,7 +565,7 @@ void read_obstacles(const Value& v, Case& c) {
   c.walls.obstacles = !c.obstacles.empty();
 }
 void read_walls(const Value& v, Case& c) {
-  Map m(v, Names{"sides", "layers"});
+  Map m(v, Names{"sides", "layers", "repulsion_range", "repulsion_strength"});
   Names sides;
   for (int a = 0; a < c.dimension; ++a) {
     sides.push_back(std::string(1, kAxes[a]) + "-");
@@ -584,6 +584,9 @@ void read_walls(const Value& v, Case& c) {
   }
   if (auto x = m.get("layers"))
     c.walls.layers = static_cast<int>(x->integer(1, 1000, "an integer >= 1"));
+  if (auto x = m.get("repulsion_range"))
+    c.walls.repulsion_range = x->number(between(0, false, 2, true));
+  if (auto x = m.get("repulsion_strength")) c.walls.repulsion_strength = x->number(at_least(0));
 }
 
 void read_effects(const Value& v, Case& c) {

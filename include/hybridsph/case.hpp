@@ -88,6 +88,10 @@ struct Walls {
   int layers = 0;
   /// Set when the case has obstacles: their boundary particles are walls' particles too.
   bool obstacles = false;
+  /// Monaghan (1994)'s short-range wall force (methods/shared/boundary.hpp): range r0 in units
+  /// of dx and strength D in units of v_ref^2; strength 0 turns it off (docs/method.md, "Walls").
+  double repulsion_range = 0.0;      ///< 0: the default (kWallRepulsionRange)
+  double repulsion_strength = -1.0;  ///< < 0: the default (kWallRepulsionStrength)
   /// Whether the scene has boundary particles (on a side or in an obstacle).
   bool any() const {
     if (obstacles) return true;

@@ -324,6 +324,25 @@ TEST(Hydrostatic, WcsphBottomPressureAtStartWithinOnePercent) {
   EXPECT_LT(p0, 0.5 * rho0_g_H);
 }
 
+TEST(Hydrostatic, HybridEosBottomPressureAtStartWithinOnePercent) {
+  // The eos reading's pressure K (rho~ / rho0 - 1) on the displacement density: its seeds carry
+  // the inverted equation of state's density (through their mass), so the first step's pressure
+  // is hydrostatic.
+  std::string eos = kTank;
+  eos.replace(eos.find("method: {type: wcsph}"), 21, "method: {type: hybrid, reading: eos}");
+  const Case c = parse_case_text(eos, "tank_eos.yaml");
+  const Resolved r = resolve(c);
+  const double rho0 = 1000, K = rho0 * r.c0 * r.c0;
+  generate_scene(c, [&](const SeedParticle& s) {
+    if (s.kind != Kind::Fluid) return;
+    EXPECT_NEAR(s.density, rho0 * (1 + s.pressure / K), 1e-9 * rho0);  // the EOS inverted
+  });
+  const double rho0_g_H = 1000 * 9.81 * 1.0;
+  const double p = bottom_pressure_at_start(eos, "hydrostatic_eos");
+  std::printf("hybrid eos, t = 0: bottom-row pressure %.2f Pa = %.4f rho0 g H\n", p, p / rho0_g_H);
+  EXPECT_NEAR(p / rho0_g_H, 1.0, 0.01);
+}
+
 TEST(Hydrostatic, TiltedSurfaceFollowsTheColumn) {
   // Below the line y = 0.5 + 0.2 (x - 0.5): p = rho0 g (surface(x) - y).
   const Case c = parse_case_text(

@@ -9,6 +9,7 @@
 #include "methods/wcsph/phases.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -66,6 +67,14 @@ class Hybrid : public MethodOf<Hybrid> {
     r.v_ref = p.v_ref > 0 ? p.v_ref : default_v_ref(r);
     // The compressibility rate sets the stiffness.
     r.c0 = p.c0 > 0 ? p.c0 : r.v_ref / std::sqrt(p.eta);
+  }
+  /// The eos reading's equation of state inverted, rho = rho0 (1 + p / K), K = rho0 c0^2
+  /// (EosDisplacementPressure): the one weakly compressible reading. The paper's reading (the
+  /// pressure from the potential, no equation of state) and the projection (a density
+  /// constraint at rho0) keep rho0 and take the hydrostatic pressure only.
+  std::optional<double> rest_density(const Case& c, const Resolved& r, double p) const override {
+    if (c.method.get<HybridParams>().reading != HybridReading::Eos) return std::nullopt;
+    return c.material.rho0 * (1.0 + p / (c.material.rho0 * r.c0 * r.c0));
   }
   template <int D>
   PhaseList<D> build(const Case& c, const Resolved& r) const {

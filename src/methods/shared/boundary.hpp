@@ -113,11 +113,21 @@ class WallRepulsion : public Phase<D> {
   double energy_ = 0.0;
 };
 
-/// The wall force every liquid method adds (WallRepulsion), or none without walls.
+/// The wall force's defaults: range r0 = kWallRepulsionRange dx, strength D =
+/// kWallRepulsionStrength v_ref^2 (case keys walls.repulsion_range, walls.repulsion_strength).
+inline constexpr double kWallRepulsionRange = 1.0;
+inline constexpr double kWallRepulsionStrength = 2.5;
+
+/// The wall force every liquid method adds (WallRepulsion), or none without walls or with
+/// strength 0.
 template <int D>
 void add_wall_repulsion(const Case& c, const Resolved& r, PhaseList<D>& phases) {
   if (!c.walls.any()) return;
-  phases.push_back(std::make_unique<WallRepulsion<D>>(c.dx, 2.5 * r.v_ref * r.v_ref));
+  const double range = c.walls.repulsion_range > 0 ? c.walls.repulsion_range : kWallRepulsionRange;
+  const double strength =
+      c.walls.repulsion_strength >= 0 ? c.walls.repulsion_strength : kWallRepulsionStrength;
+  if (strength == 0) return;
+  phases.push_back(std::make_unique<WallRepulsion<D>>(range * c.dx, strength * r.v_ref * r.v_ref));
 }
 
 }  // namespace hybridsph
