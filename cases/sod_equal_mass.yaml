@@ -16,34 +16,40 @@
 # Other resolutions: --set resolution.dx=0.01/k --set fluid[0].dx=0.00125/k
 #   --set fluid[0].mass=M/k --set fluid[1].mass=M/k (written out as numbers).
 #
-# Mass: M = rho dx / s = 0.00125 / 1.0018004 with s = dx sum_j W(j dx) = 1.0018004, the
-# summation density of a uniform chain at H = 2.4 dx (cubic spline), so that both uniform
-# states start at exactly their densities (with M = 1/800 they sit 0.18 % high, a constant
-# error of ~1e-3 in L1 at every k: measured 3.38e-3 at k = 1 against 2.97e-3).
-#
-# Kernel: cubic spline, adaptive smoothing lengths H_i = 2.4 (m_i / rho_i) (Price's eta = 1.2,
-# h = H / 2), with the grad-h terms; constant alpha = 1, beta = 2 (no switch: on this tube the
+# Kernel and time step: SWIFT's SodShock_1D parameters (its sodShock.yml), converted to this
+# code's conventions. Cubic spline (SWIFT's default kernel), adaptive smoothing lengths with
+# the grad-h terms at SWIFT's resolution_eta = 1.2348: SWIFT's h is H / gamma_K with
+# gamma_K = 1.732051 for the 1D cubic spline (SWIFT's kernel_hydro.h), so H_i = 1.732051 *
+# 1.2348 (m_i / rho_i) = 2.1387 (m_i / rho_i) (kernel.support; before: 2.4, Price's eta = 1.2
+# with h = H / 2). SWIFT's CFL_condition = 0.1 in dt = 2 CFL H / v_sig is cfl = 0.2 in this
+# code's dt = cfl H / v_sig (time.cfl; before: 0.25). Measured over k = 1, 2, 4, 8 in
+# docs/method.md ("Gas", Sod table). Constant alpha = 1, beta = 2 (no switch: on this tube the
 # Cullen & Dehnen and Morris & Monaghan switches measured 15-30 % higher L1, docs/method.md)
 # and Price's (2008) conductivity.
+#
+# Mass: M = rho dx / s = 0.00125 / 1.00015236 with s = dx sum_j W(j dx) = 1.00015236, the
+# summation density of a uniform chain at H = 2.1387 dx (cubic spline), so that both uniform
+# states start at exactly their densities (SWIFT's makeIC.py uses rho dx; at H = 2.4 dx that
+# put the states 0.18 % high, a constant error of ~1e-3 in L1 at every k: docs/method.md).
 name: sod_equal_mass
 dimension: 1
 domain: {lo: [-0.5], hi: [0.5]}
 walls: {sides: [x-, x+]}
 resolution: {dx: 0.01}
-kernel: {type: cubic, support: 2.4}
+kernel: {type: cubic, support: 2.1387}
 fluid:
   - box: {lo: [-0.5], hi: [0.0]}
     dx: 0.00125
     density: 1.0
     pressure: 1.0
-    mass: 0.0012477535301668803
+    mass: 0.001249809581831388
   - box: {lo: [0.0], hi: [0.5]}
     density: 0.125
     pressure: 0.1
-    mass: 0.0012477535301668803
+    mass: 0.001249809581831388
 material: {rho0: 1.0}
 method: {type: gas, flavour: classical, gamma: 1.4, smoothing: adaptive, av_switch: none,
          av_alpha: 1.0, av_beta: 2.0, conductivity: 1.0}
-time: {end: 0.15, cfl: 0.25}
+time: {end: 0.15, cfl: 0.2}
 output: {interval: 0.0, fields: [velocity, density, pressure, internal_energy, mass,
                                  support_radius, av_alpha]}

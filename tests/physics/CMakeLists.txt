@@ -24,16 +24,12 @@ set_tests_properties(test_hybrid_np2 PROPERTIES WILL_FAIL TRUE LABELS "physics;k
 
 # Shock tubes (tests/physics/test_sod.cpp). Default set: Sod at k = 1, 2 against SWIFT/SPHENIX,
 # Toro 3 at 200 particles per side, the paper's setup. Label slow: Sod at k = 4, 8 and the
-# order, Toro 3 at 800 per side, the other readings (switches, fixed h) printed.
+# order, Toro 3 at 800 per side, the other readings (switches, fixed h, the previous setup)
+# printed. Sod at k = 1 was a known failure (3.107e-3 against SWIFT's 3.02e-3) until the case
+# took SWIFT's resolution_eta and CFL (docs/method.md, "Gas"): an ordinary test again.
 set(HYBRIDSPH_SOD_SLOW "SodTest.EqualMassBelowSwiftFine:SodTest.OtherReadingsPrinted:ToroTest.Test3StarStateFine")
 set_tests_properties(test_sod_np2 PROPERTIES
-  ENVIRONMENT "${HYBRIDSPH_MPI_ENV};GTEST_FILTER=-SodTest.HybridFlavour:SodTest.EqualMassK1BelowSwift:${HYBRIDSPH_SOD_SLOW}")
-# Sod at k = 1 misses SWIFT's 3.02e-3 by 3 % (measured 3.107e-3): a known failure.
-add_test(NAME test_sod_k1_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_sod>
-                                      --gtest_filter=SodTest.EqualMassK1BelowSwift)
-set_tests_properties(test_sod_k1_np2 PROPERTIES
-  LABELS "physics;known_failure" ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 600
-  WILL_FAIL TRUE)
+  ENVIRONMENT "${HYBRIDSPH_MPI_ENV};GTEST_FILTER=-SodTest.HybridFlavour:${HYBRIDSPH_SOD_SLOW}")
 add_test(NAME test_sod_slow_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_sod>
                                         --gtest_filter=${HYBRIDSPH_SOD_SLOW})
 set_tests_properties(test_sod_slow_np2 PROPERTIES

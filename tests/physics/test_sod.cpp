@@ -1,7 +1,8 @@
 // Shock tubes and a blast with the compressible SPH of method gas, against the exact Riemann
 // solution (tests/support/riemann.hpp, Toro 2009 ch. 4):
-//   - Sod equal-mass tube (cases/sod_equal_mass.yaml, SWIFT's SodShock_1D setup and measure):
-//     400 k particles left, 50 k right on [-0.5, 0.5] with reflecting walls, L1(rho) at t = 0.15
+//   - Sod equal-mass tube (cases/sod_equal_mass.yaml, SWIFT's SodShock_1D setup, parameters
+//     (resolution_eta, CFL) and measure): 400 k particles left, 50 k right on [-0.5, 0.5] with
+//     reflecting walls, L1(rho) at t = 0.15
 //     = mean |rho - rho_exact| over the particles within 0.5 of the interface, at or below
 //     SWIFT/SPHENIX's for k = 1, 2, 4 (default set) and 8 (label slow), the observed order
 //     log2(L1(k) / L1(2k)) at least 0.8, the total energy conserved, the shock in place;
@@ -118,12 +119,16 @@ std::string number(double x) {
 
 /// The overrides of cases/sod_equal_mass.yaml for 400 k / 50 k particles. The mass is the
 /// case file's rule, rho dx / s with s the summation density of a uniform chain at the case's
-/// H / dx (so that the uniform states start at their densities); `plain_mass`: rho dx.
+/// H / dx (kernel.support, after `extra`; so that the uniform states start at their
+/// densities); `plain_mass`: rho dx.
 std::vector<std::string> sod_resolution(int k, std::vector<std::string> extra = {},
                                         bool plain_mass = false) {
   const double dx_l = 1.0 / (800.0 * k);
+  const Case c =
+      parse_case(std::string(HYBRIDSPH_SOURCE_DIR) + "/cases/sod_equal_mass.yaml", extra);
   const double s =
-      plain_mass ? 1.0 : lattice_kernel_sum(1, LatticeKind::Cubic, KernelKind::Cubic, 2.4);
+      plain_mass ? 1.0
+                 : lattice_kernel_sum(1, LatticeKind::Cubic, KernelKind::Cubic, c.kernel.support);
   const double m = dx_l / s;
   std::vector<std::string> o{"resolution.dx=" + number(8 * dx_l), "fluid[0].dx=" + number(dx_l),
                              "fluid[0].mass=" + number(m), "fluid[1].mass=" + number(m)};
@@ -227,9 +232,8 @@ void expect_order(int k, const SodResult& coarse, const SodResult& fine) {
   EXPECT_GE(order, kMinOrder) << "k = " << k << " -> " << 2 * k;
 }
 
-// k = 1 against SWIFT's 3.02e-3: a known failure (its own ctest entry, WILL_FAIL). Measured
-// 3.107e-3 (2 ranks; with the energy equation on the end-of-step velocities instead of the
-// time-centred ones 2.97e-3, but energy lost at first order in dt: docs/method.md).
+// k = 1 against SWIFT's 3.02e-3 (a known failure at 3.107e-3 with H = 2.4 dx and cfl 0.25,
+// before the case took SWIFT's resolution_eta and CFL: docs/method.md).
 TEST(SodTest, EqualMassK1BelowSwift) {
   expect_sod(1, sod(1));
 }
@@ -254,8 +258,9 @@ TEST(SodTest, EqualMassBelowSwiftFine) {
 
 // The other readings kept as options, printed for the comparison in docs/method.md (no
 // literature bound for them; conservation asserted): the Cullen & Dehnen and Morris & Monaghan
-// switches, fixed h (no switch), masses rho dx (uniform states 0.18 % dense) and the hybrid
-// flavour without chi. Label slow.
+// switches, fixed h (no switch), masses rho dx, the hybrid flavour without chi, and the
+// previous setup (H = 2.4 dx, cfl 0.25: Price's eta = 1.2 instead of SWIFT's parameters).
+// Label slow.
 TEST(SodTest, OtherReadingsPrinted) {
   for (const int k : {1, 2, 4}) {
     std::vector<SodResult> r;
@@ -265,6 +270,8 @@ TEST(SodTest, OtherReadingsPrinted) {
     r.push_back(sod(k, {}, " (masses rho dx)", true));
     r.push_back(
         sod(k, {"method.flavour=hybrid", "method.chi=false"}, " (hybrid flavour, chi off)"));
+    r.push_back(
+        sod(k, {"kernel.support=2.4", "time.cfl=0.25"}, " (previous setup: H = 2.4 dx, cfl 0.25)"));
     if (rank() != 0) continue;
     for (const auto& x : r) EXPECT_LT(std::abs(x.energy_drift), kEnergyBound);
   }
