@@ -27,6 +27,13 @@
 # Cullen & Dehnen and Morris & Monaghan switches measured 15-30 % higher L1, docs/method.md)
 # and Price's (2008) conductivity.
 #
+# Support cap: h_max_factor 1.1 (default 2). The largest support on this tube is the
+# undisturbed right state's initial one (the shock compresses the right gas, the fan's H grows
+# 2.35-fold from the left's, 1/8 of the right's), so no particle reaches 1.1 times it
+# (summary.json h_capped = 0 measured at k = 1, 2, 4); the lists and cells sized for 1.1
+# instead of 2 times it cut the CPU time by 37 % (k = 4, 1 rank: 9.6 s against 15.1 s) for the
+# same L1 (7.5174e-4 both). docs/method.md, "Gas": why the grid does not follow H.
+#
 # Mass: M = rho dx / s = 0.00125 / 1.00015236 with s = dx sum_j W(j dx) = 1.00015236, the
 # summation density of a uniform chain at H = 2.1387 dx (cubic spline), so that both uniform
 # states start at exactly their densities (SWIFT's makeIC.py uses rho dx; at H = 2.4 dx that
@@ -48,8 +55,8 @@ fluid:
     pressure: 0.1
     mass: 0.001249809581831388
 material: {rho0: 1.0}
-method: {type: gas, flavour: classical, gamma: 1.4, smoothing: adaptive, av_switch: none,
-         av_alpha: 1.0, av_beta: 2.0, conductivity: 1.0}
+method: {type: gas, flavour: classical, gamma: 1.4, smoothing: adaptive, h_max_factor: 1.1,
+         av_switch: none, av_alpha: 1.0, av_beta: 2.0, conductivity: 1.0}
 time: {end: 0.15, cfl: 0.2}
 output: {interval: 0.0, fields: [velocity, density, pressure, internal_energy, mass,
                                  support_radius, av_alpha]}
