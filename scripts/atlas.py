@@ -101,9 +101,9 @@ class Sod(Problem):
         return [1, 2, 4] if self.args.quick else [1, 2, 4, 8]
 
     # The gas room's tube (closed ends, adaptive h, masses rho dx / (the density a uniform chain
-    # sums at H = 2.4 dx), so that both states start at their densities: tests/physics/test_sod.cpp
-    # builds the same overrides). The mass scales as dx, 1/k.
-    MASS_K1 = 0.0012477535301668803  # cases/sod_equal_mass.yaml
+    # sums at the case's H = 2.1387 dx), so that both states start at their densities:
+    # tests/physics/test_sod.cpp builds the same overrides). The mass scales as dx, 1/k.
+    MASS_K1 = 0.001249809581831388  # cases/sod_equal_mass.yaml
 
     def case_and_sets(self, k, tmp):
         return os.path.join(CASES, "sod_equal_mass.yaml"), [
