@@ -34,9 +34,10 @@ add_test(NAME test_sod_slow_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:
                                         --gtest_filter=${HYBRIDSPH_SOD_SLOW})
 set_tests_properties(test_sod_slow_np2 PROPERTIES
   LABELS "physics;slow" ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 3600)
-# The hybrid reading on the equal-mass tube is a known failure (L1(rho) 9.8e-3 at k = 1 against
-# 3.02e-3: the chi of eq. (21) switches the viscosity off and noise grows; numbers in
-# docs/method.md): its own ctest entry, so that the classical checks stay ordinary tests.
+# The hybrid reading on the equal-mass tube is a known failure (L1(rho) 8.21e-3 at k = 1 against
+# 3.02e-3; 9.8e-3 at the earlier H = 2.4 dx, cfl 0.25: the chi of eq. (21) switches the
+# viscosity off and noise grows; numbers in docs/method.md): its own ctest entry, so that the
+# classical checks stay ordinary tests.
 add_test(NAME test_sod_hybrid_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_sod>
                                           --gtest_filter=SodTest.HybridFlavour)
 set_tests_properties(test_sod_hybrid_np2 PROPERTIES
