@@ -40,7 +40,9 @@ endfunction()
 # the interior density bound, 4.6 % against 1 % (bottom pressure +4.8 % against 5 %), with the
 # Monaghan wall force (docs/method.md, "Walls") pressing on the compressed bottom layer; without
 # the force the interior is at 0.58 % but the bottom pressure at +5.5 %; before the float pair
-# cache (issue 8) and the force, 0.55 % and +4.0 %. In its own entry, so the other checks stay live.
+# cache (issue 8) and the force, 0.55 % and +4.0 %. With walls.repulsion_range 0.98 (D 3.33 v_ref^2;
+# 2026-12-17) 3.8 % and -2.8 %: deficits in the side columns the force pushed off the walls during
+# the start-up ringing (docs/method.md, "Walls"). In its own entry, so the other checks stay live.
 set(LIQUID_EXCLUDE_wcsph ":-Liquid.HydrostaticTank")
 liquid_method(wcsph "method.type=wcsph")
 add_test(NAME liquid_wcsph_tank_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_liquid>
