@@ -11,11 +11,17 @@ namespace hybridsph {
 namespace {
 
 /// Grows `v` to `n` elements with capacity exactly n when it must reallocate (resize() alone
-/// would at least double the capacity).
+/// would at least double the capacity). The contents are not kept: every caller rewrites
+/// them, and a reserve() would copy the old array into the new one with both alive at once
+/// (measured with valgrind massif: that copy of a pair array, 4.6 MB, was the peak of the 3D
+/// dam break, docs/benchmarks.md).
 template <class T>
 void grow_to(std::vector<T>& v, std::size_t n) {
   if (v.size() >= n) return;
-  if (v.capacity() < n) v.reserve(n);
+  if (v.capacity() < n) {
+    std::vector<T>().swap(v);
+    v.reserve(n);
+  }
   v.resize(n);
 }
 
@@ -146,8 +152,12 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
       }
     }
   }
-  x_build_.assign(particles.x.begin(), particles.x.begin() + static_cast<std::ptrdiff_t>(nlocal));
-  x_build_.shrink_to_fit();
+  // Build positions of the fluid only (walls do not move): 24 B less per wall particle.
+  std::size_t moving = 0;
+  for (std::size_t i = 0; i < nlocal; ++i) moving += particles.kind[i] == Kind::Fluid ? 1 : 0;
+  if (x_build_.size() != moving) std::vector<Vec<D>>(moving).swap(x_build_);
+  for (std::size_t i = 0, f = 0; i < nlocal; ++i)
+    if (particles.kind[i] == Kind::Fluid) x_build_[f++] = particles.x[i];
   std::vector<std::uint32_t>(nlocal + 1, 0).swap(offsets_);
   radius_ = radius;
   cached_w_ = cached_g_ = false;
@@ -270,8 +280,9 @@ std::size_t NeighbourList<D>::bytes() const {
 template <int D>
 double NeighbourList<D>::displacement(const Particles<D>& particles) const {
   double d2 = 0.0;
-  for (std::size_t i = 0; i < x_build_.size(); ++i)
-    d2 = std::max(d2, (particles.x[i] - x_build_[i]).squaredNorm());
+  for (std::size_t i = 0, f = 0; i < particles.n_local && f < x_build_.size(); ++i)
+    if (particles.kind[i] == Kind::Fluid)
+      d2 = std::max(d2, (particles.x[i] - x_build_[f++]).squaredNorm());
   return std::sqrt(d2);
 }
 

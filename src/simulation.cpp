@@ -559,6 +559,7 @@ class Simulation {
     const auto columns = checkpoint_columns();
     for (auto& g : groups) {
       const Kind kind = g.name == "fluid" ? Kind::Fluid : Kind::Wall;
+      std::size_t fluid = 0;  // walls do not move: their build position is their position
       for (const auto& [name, field] : columns)
         g.fields.push_back({name, field && is_vector_field(*field) ? 3 : 1, {}});
       if (skin_ > 0) g.fields.push_back({"position_at_build", 3, {}});
@@ -577,8 +578,9 @@ class Simulation {
             out.push_back(particles_.scalar(*field)[i]);
           }
         }
-        if (skin_ > 0) {  // the Verlet lists' build positions (aligned with the locals)
-          const Vec<D>& xb = neighbours_.build_positions()[i];
+        if (skin_ > 0) {  // the Verlet lists' build positions (the fluid's, in local order)
+          const Vec<D>& xb =
+              kind == Kind::Fluid ? neighbours_.build_positions()[fluid++] : particles_.x[i];
           for (int k = 0; k < 3; ++k) g.fields.back().data.push_back(k < D ? xb[k] : 0.0);
         }
       }

@@ -63,9 +63,12 @@ class NeighbourList {
               bool cache_g);
 
   /// Largest distance a local particle has moved since the last build() (this rank only).
+  /// Only fluid particles move (the integrator and every phase leave walls in place), so only
+  /// their build positions are kept.
   double displacement(const Particles<D>& particles) const;
-  /// The local positions the last build() remembered (a checkpoint saves them: a restart
-  /// rebuilds the lists from them, as the uninterrupted run built them).
+  /// The positions the last build() remembered of the local fluid particles, in local order
+  /// (a wall's build position is its position). A checkpoint saves them: a restart rebuilds
+  /// the lists from them, as the uninterrupted run built them.
   const std::vector<Vec<D>>& build_positions() const { return x_build_; }
 
   /// One-shot search (candidates = pairs): every local particle's neighbours within `radius`,
@@ -105,7 +108,7 @@ class NeighbourList {
   std::size_t bytes() const;
 
  private:
-  // Candidates (Verlet lists) and the local positions at their build. Offsets are 32-bit:
+  // Candidates (Verlet lists) and the local fluid positions at their build. Offsets are 32-bit:
   // build() refuses more than 2^32 - 1 candidates on one rank.
   std::vector<std::uint32_t> cand_offsets_;
   std::vector<std::uint32_t> cand_index_;
