@@ -104,6 +104,37 @@ BlockRows redistribute(MPI_Comm comm, const SnapshotGroup& group) {
   out.block = block_of(group.global_count, nranks, comm_rank(comm));
   const auto count = static_cast<std::size_t>(out.block.count);
 
+  // One rank: its rows are the block, placed straight from the group (no send buffer: one
+  // copy of the group besides the group itself; measured with valgrind massif on the 3D dam
+  // break, the snapshot was the peak of the heap once the pair lists shrank, issue 8).
+  if (nranks == 1) {
+    agree(comm, group.id.size() == count
+                    ? std::string()
+                    : fmt::format("group '{}': {} rows arrived for the ids [{}, {}): ids are "
+                                  "missing or passed more than once",
+                                  group.name, group.id.size(), out.block.begin,
+                                  out.block.begin + out.block.count));
+    out.id.assign(count, -1);
+    out.rank.assign(count, -1);
+    for (const auto& field : group.fields)
+      out.fields.emplace_back(count * static_cast<std::size_t>(field.ncomp), 0.0);
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto row = static_cast<std::size_t>(group.id[i] - out.block.begin);
+      if (out.rank[row] >= 0) {
+        out.error = fmt::format("group '{}': id {} passed more than once", group.name, group.id[i]);
+        return out;
+      }
+      out.id[row] = group.id[i];
+      out.rank[row] = 0;
+      for (std::size_t f = 0; f < group.fields.size(); ++f) {
+        const auto nc = static_cast<std::size_t>(group.fields[f].ncomp);
+        std::copy_n(group.fields[f].data.begin() + static_cast<std::ptrdiff_t>(i * nc), nc,
+                    out.fields[f].begin() + static_cast<std::ptrdiff_t>(row * nc));
+      }
+    }
+    return out;
+  }
+
   // The send buffer lives only until the rows arrived, and the block is allocated after it:
   // at most two copies of the group besides the group itself (memory, issue 8).
   std::vector<std::int64_t> ids;
@@ -119,21 +150,16 @@ BlockRows redistribute(MPI_Comm comm, const SnapshotGroup& group) {
                                   "missing or passed more than once",
                                   group.name, received, out.block.begin,
                                   out.block.begin + out.block.count));
-    if (nranks == 1) {  // the rows are this rank's own: no copy through MPI
-      ids = std::move(send.id);
-      values = std::move(send.values);
-    } else {
-      const std::vector<int> send_off = exclusive_scan(send.rows);
-      const std::vector<int> recv_off = exclusive_scan(recv_rows);
-      ids.resize(count);
-      MPI_Alltoallv(send.id.data(), send.rows.data(), send_off.data(), MPI_INT64_T, ids.data(),
-                    recv_rows.data(), recv_off.data(), MPI_INT64_T, comm);
-      values.resize(count * static_cast<std::size_t>(width));
-      MPI_Alltoallv(send.values.data(), scaled(send.rows, width).data(),
-                    scaled(send_off, width).data(), MPI_DOUBLE, values.data(),
-                    scaled(recv_rows, width).data(), scaled(recv_off, width).data(), MPI_DOUBLE,
-                    comm);
-    }
+    const std::vector<int> send_off = exclusive_scan(send.rows);
+    const std::vector<int> recv_off = exclusive_scan(recv_rows);
+    ids.resize(count);
+    MPI_Alltoallv(send.id.data(), send.rows.data(), send_off.data(), MPI_INT64_T, ids.data(),
+                  recv_rows.data(), recv_off.data(), MPI_INT64_T, comm);
+    values.resize(count * static_cast<std::size_t>(width));
+    MPI_Alltoallv(send.values.data(), scaled(send.rows, width).data(),
+                  scaled(send_off, width).data(), MPI_DOUBLE, values.data(),
+                  scaled(recv_rows, width).data(), scaled(recv_off, width).data(), MPI_DOUBLE,
+                  comm);
   }
   out.id.assign(count, -1);
   out.rank.assign(count, -1);
