@@ -938,12 +938,18 @@ class Simulation {
         restart_build_.clear();
         halo_->refresh(particles_, ghost_fields_ | FieldSet{Field::Position, Field::Velocity});
       });
-      rebuilt_ = true;
       restart_step_ = -1;
-      timers_.time(t_select, [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
-      pairs_ += static_cast<double>(neighbours_.total_pairs());
-      track_memory();
-      return;
+      // The interrupted run rebuilt here if some particle had moved more than half the skin
+      // since that build: then so does this one (the candidates' order follows the cells at
+      // the build, so keeping the old lists would change the order of the sums).
+      if (lists_valid(step)) {
+        rebuilt_ = true;
+        timers_.time(t_select,
+                     [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
+        pairs_ += static_cast<double>(neighbours_.total_pairs());
+        track_memory();
+        return;
+      }
     }
     rebuilt_ = !lists_valid(step);
     if (rebuilt_) {
