@@ -65,12 +65,11 @@ stability_case(thin_sheet ${STABILITY_DIR}/cases/thin_sheet_2d.yaml small_fast s
 # Known failures (measured 2026-12-15, 2 ranks, fast variants; docs/method.md, "Walls"):
 # eos thin sheet: contained (0.37 dx) but the booked energy rises by 13.9 J = 11.7 % of |E(0)|
 # (0 without the wall force, which then let the film reach 0.11 dx from the face).
-# DFSPH (no wall force: with it RestartTest.DfsphBitwise differed after a restart, cause not
-# found; docs/method.md, "Walls"): min face distance dam break +0.0003 dx (dx 0.04, t 0.9 s),
-# slosh impact -0.082, wall impact +0.232, thin sheet -0.034 dx: all below 0.25 dx. (The drop,
-# +0.247 dx when measured, holds 0.270 dx since the float pair cache (issue 8): it passes.)
-# (With the wall force it held 0.33-0.38 dx in four cases and diverged in the thin sheet.)
-foreach(test stability_dam_break_dfsph_np2 stability_slosh_impact_dfsph_np2 stability_wall_impact_dfsph_np2
-             stability_thin_sheet_dfsph_np2 stability_thin_sheet_hybrid_eos_np2)
+# DFSPH: no known failure since 2026-12-17 (the wall force with its step limit, method.wall_force
+# and method.wall_step; the restart's list rebuild fixed), measured 2026-12-17 on 1 rank (bitwise
+# the 2-rank result): dam break +0.337 dx, drop +0.363, slosh impact +0.356 (energy rise
+# 0.45 %), wall impact +0.352, thin sheet +0.368 dx. Without the force: +0.0003, +0.270,
+# -0.082, +0.232, -0.034 dx.
+foreach(test stability_thin_sheet_hybrid_eos_np2)
   set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;known_failure")
 endforeach()

@@ -3,6 +3,7 @@
 #include "methods/dfsph/method.hpp"
 
 #include "methods/dfsph/phases.hpp"
+#include "methods/shared/boundary.hpp"
 #include "methods/shared/effects.hpp"
 
 #include <cmath>
@@ -16,8 +17,9 @@ class Dfsph : public MethodOf<Dfsph> {
  public:
   const char* name() const override { return "dfsph"; }
   config::Names keys() const override {
-    return {"density_error", "divergence_error", "min_iterations", "max_iterations", "v_ref",
-            "dt_max"};
+    return {
+        "density_error", "divergence_error", "min_iterations", "max_iterations", "v_ref", "dt_max",
+        "relaxation",    "warm_start",       "wall_force",     "wall_step",      "cfl"};
   }
   std::shared_ptr<const MethodParams> read(const config::Map& m) const override {
     auto p = std::make_shared<DfsphParams>();
@@ -36,6 +38,11 @@ class Dfsph : public MethodOf<Dfsph> {
                  "min_iterations <= max_iterations (set max_iterations too)");
     read_number(m, "v_ref", p->v_ref, config::at_least(0));
     read_number(m, "dt_max", p->dt_max, config::at_least(0));
+    read_number(m, "relaxation", p->relaxation, config::between(0, true, 1, false));
+    read_number(m, "warm_start", p->warm_start, config::between(0, false, 1, false));
+    read_flag(m, "wall_force", p->wall_force);
+    read_number(m, "wall_step", p->wall_step, config::between(0, true, 1, false));
+    read_number(m, "cfl", p->cfl, config::between(0, false, 1, false));
     return p;
   }
   /// Incompressible: no sound speed (c0 = 0), so the CFL step follows the particle speed alone,
@@ -48,7 +55,7 @@ class Dfsph : public MethodOf<Dfsph> {
     if (p.dt_max > 0)
       r.dt_max = p.dt_max;
     else if (r.v_ref > 0)
-      r.dt_max = c.time.cfl * r.smoothing / r.v_ref;
+      r.dt_max = (p.cfl > 0 ? p.cfl : c.time.cfl) * r.smoothing / r.v_ref;
     else if (!c.time.dt)
       throw c.error("method.v_ref",
                     "no reference speed can be derived (no gravity, no initial velocity)",
@@ -63,6 +70,12 @@ class Dfsph : public MethodOf<Dfsph> {
     s.divergence_error = p.divergence_error;
     s.min_iterations = p.min_iterations;
     s.max_iterations = p.max_iterations;
+    s.relaxation = p.relaxation;
+    s.warm_start = p.warm_start;
+    if (p.wall_force && c.walls.any()) s.wall_range = c.dx;  // WallRepulsion's r0
+    s.wall_step = p.wall_step;
+    s.cfl = p.cfl > 0 ? p.cfl : c.time.cfl;
+    s.smoothing = r.smoothing;
     // SPlisHSPlasH skips the divergence solve with fewer than 20 neighbours (3D), 3/4 of the 26
     // of its rest lattice at support 2 dx: the same fraction of this case's lattice.
     s.min_neighbours = static_cast<std::size_t>(std::ceil(0.75 * r.expected_neighbours));
@@ -73,11 +86,12 @@ class Dfsph : public MethodOf<Dfsph> {
     phases.push_back(std::make_unique<DfsphDensityPhase<D>>(solver));     // hook pressure-solve
     // The viscosity's signal speed: no sound speed here, so the WCSPH value 10 v_ref, for
     // which alpha means the same dissipation as in the other liquid methods.
-    // No wall force (docs/method.md, "Walls"): with it the restart test (RestartTest.DfsphBitwise)
-    // differed bitwise after a restart, cause not found; DFSPH's walls stay as they were.
     Resolved effects = r;
     effects.c0 = 10.0 * r.v_ref;
     add_effect_phases<D>(c, effects, phases);
+    // Monaghan's wall force (docs/method.md, "Walls"), hook force: v* includes it; its step
+    // limit is the density phase's (DfsphSettings::wall_range).
+    if (p.wall_force) add_wall_repulsion<D>(c, r, phases);
     return phases;
   }
 };

@@ -29,7 +29,9 @@
 //   update     P_i += omega alpha_i r_i / dt^2  (density),  P_i += omega alpha_i r_i / dt  (div.)
 //   error      e_i = r_i (density),  e_i = dt r_i (divergence: the density change over a step)
 // until the average error over all fluid particles is at most the target (density_error,
-// divergence_error) and at least min_iterations, at most max_iterations passes were made.
+// divergence_error) and at least min_iterations, at most max_iterations passes were made
+// (SPlisHSPlasH's divergence solver makes at least 1: measured with 1 here, the tank of
+// DfsphTest.HydrostaticTank ended at -3.6 % instead of -1.2 %, so both solvers keep 2).
 //
 // Two readings differ from SPlisHSPlasH, both measured on the 2D tank at rest of
 // tests/physics/test_dfsph.cpp at dx = 0.01 m (0.4 m of water, support 2.6 dx, 0.3 s):
@@ -47,7 +49,20 @@
 //     iteration overshoot and never take pressure back within a step: the pressure drifted
 //     (bottom pressure +21 % at 0.1 s, -12 % at 0.3 s; largest speed 0.028 m/s). With omega = 0.5
 //     (the relaxation of IISPH, Ihmsen et al. 2014) it stays at -1.1 % of rho0 g (H - y)
-//     (largest speed 0.007 m/s). docs/method.md, "DFSPH", lists the other variants measured.
+//     (largest speed 0.007 m/s). The default is omega = 0.8 (2026-12-17, issue 8): at dx = 0.02 m
+//     (DfsphTest.HydrostaticTank) -1.2 % with 23 passes per step against -1.0 % with 44 at 0.5;
+//     1.0 gives -4.0 %. docs/method.md, "DFSPH", lists the other variants measured.
+//
+// Walls that hold (issue 10; docs/method.md, "Walls"): with method.wall_force (default) the
+// room adds Monaghan's (1994) wall force (methods/shared/boundary.hpp) in the force hook, so
+// that it is one of the non-pressure forces v* includes, and the density phase limits the next
+// step (time_step_limit(); a phase's limit replaces the stepper's CFL estimate, so the CFL
+// estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too, from the step's end velocity):
+//   dt <= wall_step dx / u  for every fluid particle i closing in on a wall particle b at
+//   u = -(v_i . x_ib) / r > 0 with r - dt u < 1.5 dx,
+// so the force's stiff core (r < dx) is crossed in at least 1 / wall_step steps; without it
+// DFSPH's step (no sound speed) let a falling sheet into the core in one step and the explicit
+// update threw it out (thin sheet: diverged at step 8). The limit is saved in checkpoints.
 //
 // Warm start (SPlisHSPlasH's USE_WARMSTART / USE_WARMSTART_V): each solver starts from half of
 // its last step's P, where that particle's residual at the base velocity is positive, else 0;
@@ -89,13 +104,22 @@ struct DfsphSettings {
   double rho0 = 1000.0;
   double density_error = 1e-4;     ///< target average (rho* - rho0) / rho0 (SPlisHSPlasH 0.01 %)
   double divergence_error = 1e-3;  ///< target average dt (D rho / Dt) / rho0 (0.1 %)
-  int min_iterations = 2;          ///< both solvers
+  int min_iterations = 2;          ///< both solvers (SPlisHSPlasH's divergence solver: 1; above)
   int max_iterations = 100;
   /// Particles with fewer neighbours (fluid and walls) get no divergence correction.
   std::size_t min_neighbours = 0;
   std::array<double, 3> gravity{0.0, 0.0, 0.0};  ///< body acceleration (wall pressure)
   double warm_start = 0.5;  ///< fraction of the last step's P each solver starts from
-  double relaxation = 0.5;  ///< Jacobi relaxation omega (IISPH's 0.5; SPlisHSPlasH's DFSPH: 1)
+  double relaxation = 0.8;  ///< Jacobi relaxation omega (IISPH: 0.5; SPlisHSPlasH's DFSPH: 1)
+  /// With the wall force (range wall_range > 0): the next step is at most
+  /// wall_step * wall_range / u for every fluid particle closing in on a wall particle at speed
+  /// u within 1.5 wall_range (after the step), so that the force's stiff core is resolved; then
+  /// the CFL estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too (a phase's limit
+  /// replaces the stepper's).
+  double wall_range = 0.0;
+  double wall_step = 0.05;
+  double cfl = 0.25;
+  double smoothing = 0.0;
 };
 
 /// A global average and maximum of non-negative per-particle errors that do not depend on the
@@ -146,13 +170,18 @@ class DfsphSolver {
 
   /// The state kept between steps (the warm start's dt ratios), for checkpoints.
   std::map<std::string, double> saved_state() const {
-    return {{"dfsph.last_dt", last_dt_}, {"dfsph.last_divergence_dt", last_divergence_dt_}};
+    return {{"dfsph.last_dt", last_dt_},
+            {"dfsph.last_divergence_dt", last_divergence_dt_},
+            {"dfsph.dt_limit", dt_limit_}};
   }
   void restore_state(const std::map<std::string, double>& state) {
     if (auto it = state.find("dfsph.last_dt"); it != state.end()) last_dt_ = it->second;
     if (auto it = state.find("dfsph.last_divergence_dt"); it != state.end())
       last_divergence_dt_ = it->second;
+    if (auto it = state.find("dfsph.dt_limit"); it != state.end()) dt_limit_ = it->second;
   }
+  /// This rank's limit on the next step (infinite without the wall force).
+  double time_step_limit() const { return dt_limit_; }
 
   /// First phase: density and factors at the new positions, then the divergence solve.
   void divergence_phase(StepContext<D>& ctx) {
@@ -194,6 +223,7 @@ class DfsphSolver {
     }
     // The ghosts keep the predicted velocities: nothing reads them before the next halo build.
     last_dt_ = dt;
+    dt_limit_ = step_limit(ctx, dt);
     ctx.counters.max["dfsph_density_iterations"] = r.iterations;
     ctx.counters.max["dfsph_density_error"] = r.average;
     ctx.counters.max["dfsph_density_error_max"] = r.max;
@@ -204,6 +234,34 @@ class DfsphSolver {
     int iterations = 0;
     double average = 0.0, max = 0.0;
   };
+
+  /// The next step's limit (settings: wall_range): the CFL estimate from the step's end
+  /// velocity v + dt a and its a, and wall_step r0 / u for every fluid particle i and wall
+  /// particle b with closing speed u = -(v_i . x_ib) / r > 0 and r - dt u < 1.5 r0.
+  double step_limit(const StepContext<D>& ctx, double dt) const {
+    const auto& p = ctx.particles;
+    const auto& nl = ctx.neighbours;
+    const double r0 = s_.wall_range;
+    double vmax = 0.0, amax = 0.0, limit = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      if (p.kind[i] != Kind::Fluid) continue;
+      const Vec<D> v = p.v[i] + dt * p.a[i];
+      vmax = std::max(vmax, v.norm());
+      amax = std::max(amax, p.a[i].norm());
+      if (r0 <= 0.0) continue;
+      nl.for_each(i, [&](std::uint32_t b, std::size_t) {
+        if (p.kind[b] == Kind::Fluid) return;
+        const Vec<D> xib = p.x[i] - p.x[b];
+        const double r = xib.norm();
+        const double u = r > 0.0 ? -v.dot(xib) / r : 0.0;
+        if (u > 0.0 && r - dt * u < 1.5 * r0) limit = std::min(limit, s_.wall_step * r0 / u);
+      });
+    }
+    const double h = s_.smoothing;
+    if (vmax > 0.0) limit = std::min(limit, s_.cfl * h / vmax);
+    if (amax > 0.0) limit = std::min(limit, s_.cfl * std::sqrt(h / amax));
+    return limit;
+  }
 
   /// alpha_i of every local fluid particle (0 for walls and for a particle without neighbours).
   void factors(const Particles<D>& p, const NeighbourList<D>& nl) {
@@ -240,6 +298,7 @@ class DfsphSolver {
     const double warm = s_.warm_start * warm_scale / s_.rho0;
     for (std::size_t i = 0; i < n; ++i)
       P[i] = p.kind[i] == Kind::Fluid && residual_[i] > 0.0 ? warm * P[i] : 0.0;
+    wall_geometry(ctx, density);  // the walls' P stays 0 where no fluid is near
     publish_pressure(ctx, P, density);
     apply_pressure(ctx, P, dt);
     ExactErrorSum error = residuals(ctx, density, dt);
@@ -250,7 +309,7 @@ class DfsphSolver {
            r.iterations < s_.max_iterations) {
       // The walls' P from the P every particle (local or ghost) had after the last pass, then
       // the fluid's update: one refresh sends both (the walls lag one pass behind the fluid).
-      wall_pressure(ctx, P, density);
+      wall_pressure(ctx, P);
       for (std::size_t i = 0; i < n; ++i)
         if (p.kind[i] == Kind::Fluid) P[i] += step * alpha_[i] * residual_[i];
       ctx.refresh_ghosts({density ? Field::Pressure : Field::DivPressure});
@@ -266,30 +325,51 @@ class DfsphSolver {
 
   /// The fluid's P to the ghosts, then the walls' P (Adami et al. 2012) to the ghosts (the
   /// warm start; the passes fold both into one refresh).
-  void publish_pressure(StepContext<D>& ctx, std::vector<double>& P, bool density) const {
+  void publish_pressure(StepContext<D>& ctx, std::vector<double>& P, bool density) {
     const Field field = density ? Field::Pressure : Field::DivPressure;
     ctx.refresh_ghosts({field});  // fluid P, which the walls extrapolate
-    wall_pressure(ctx, P, density);
+    wall_pressure(ctx, P);
     ctx.refresh_ghosts({field});  // wall P, for the force
   }
 
   /// P_b = max(0, (sum_f P_f W_bf + g . sum_f (x_b - x_f) W_bf) / sum_f W_bf) over the fluid
   /// neighbours f of each local wall particle b (0 without any), the walls at rest; g only in
-  /// the density solver (the divergence solver's P balances no body force).
-  void wall_pressure(StepContext<D>& ctx, std::vector<double>& P, bool density) const {
-    auto& p = ctx.particles;
+  /// the density solver (the divergence solver's P balances no body force). The positions do
+  /// not move within a step, so wall_geometry() sums what does not depend on P once per solve:
+  /// the walls with fluid partners, their sum_f W_bf and g . sum_f (x_b - x_f) W_bf.
+  void wall_geometry(StepContext<D>& ctx, bool density) {
+    const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     Vec<D> g;
     for (int a = 0; a < D; ++a) g[a] = density ? s_.gravity[a] : 0.0;
+    walls_.clear();
+    wall_den_.clear();
+    wall_body_.clear();
     for (std::size_t b = 0; b < p.n_local; ++b) {
       if (p.kind[b] == Kind::Fluid) continue;
-      double num = 0.0, den = 0.0;
+      double body = 0.0, den = 0.0;
       nl.for_each(b, [&](std::uint32_t j, std::size_t k) {
         if (p.kind[j] != Kind::Fluid) return;
-        num += (P[j] + g.dot(p.x[b] - p.x[j])) * nl.w(k);
+        body += g.dot(p.x[b] - p.x[j]) * nl.w(k);
         den += nl.w(k);
       });
-      P[b] = den > 0.0 ? std::max(0.0, num / den) : 0.0;
+      if (den > 0.0) {
+        walls_.push_back(static_cast<std::uint32_t>(b));
+        wall_den_.push_back(den);
+        wall_body_.push_back(body);
+      }
+    }
+  }
+  void wall_pressure(StepContext<D>& ctx, std::vector<double>& P) const {
+    const auto& p = ctx.particles;
+    const auto& nl = ctx.neighbours;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const std::uint32_t b = walls_[w];
+      double num = 0.0;
+      nl.for_each(b, [&](std::uint32_t j, std::size_t k) {
+        if (p.kind[j] == Kind::Fluid) num += P[j] * nl.w(k);
+      });
+      P[b] = std::max(0.0, (num + wall_body_[w]) / wall_den_[w]);
     }
   }
 
@@ -324,8 +404,8 @@ class DfsphSolver {
       if (p.kind[i] != Kind::Fluid) continue;
       double div = 0.0;
       nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
-        const Vec<D> vij = p.kind[j] == Kind::Fluid ? Vec<D>(p.v[i] - p.v[j]) : p.v[i];
-        div += p.m[j] * inv_rho0 * nl.g(k) * vij.dot(p.x[i] - p.x[j]);
+        // Walls at rest: their v is exactly 0, so v_i - v_b = v_i without a branch per pair.
+        div += p.m[j] * inv_rho0 * nl.g(k) * Vec<D>(p.v[i] - p.v[j]).dot(p.x[i] - p.x[j]);
       });
       double r;
       if (density) {
@@ -344,8 +424,11 @@ class DfsphSolver {
   DfsphSettings s_;
   double last_dt_ = 0.0;             ///< the last step taken (0 before the first)
   double last_divergence_dt_ = 0.0;  ///< the dt of the last divergence solve
+  double dt_limit_ = std::numeric_limits<double>::infinity();  ///< step_limit() of the last step
   // Per local particle, valid within a step (particles migrate only between steps).
   std::vector<double> alpha_, residual_;
+  std::vector<std::uint32_t> walls_;          ///< local walls with fluid partners
+  std::vector<double> wall_den_, wall_body_;  ///< their sum_f W_bf, g . sum_f x_bf W_bf
   std::vector<Vec<D>> v_base_, v_start_, a_nonp_, a_pressure_;
 };
 
@@ -392,6 +475,8 @@ class DfsphDensityPhase : public Phase<D> {
     return {Field::Density, Field::Pressure, Field::Acceleration};
   }
   void run(StepContext<D>& ctx) override { solver_->density_phase(ctx); }
+  /// With the wall force: the step that resolves it (DfsphSettings::wall_range).
+  double time_step_limit() const override { return solver_->time_step_limit(); }
 
  private:
   std::shared_ptr<DfsphSolver<D>> solver_;
