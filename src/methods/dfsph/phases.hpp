@@ -172,15 +172,16 @@ class DfsphSolver {
   std::map<std::string, double> saved_state() const {
     return {{"dfsph.last_dt", last_dt_},
             {"dfsph.last_divergence_dt", last_divergence_dt_},
-            {"dfsph.dt_limit", dt_limit_}};
+            {"dfsph.dt_limit", std::isfinite(dt_limit_) ? dt_limit_ : 0.0}};
   }
   void restore_state(const std::map<std::string, double>& state) {
     if (auto it = state.find("dfsph.last_dt"); it != state.end()) last_dt_ = it->second;
     if (auto it = state.find("dfsph.last_divergence_dt"); it != state.end())
       last_divergence_dt_ = it->second;
-    if (auto it = state.find("dfsph.dt_limit"); it != state.end()) dt_limit_ = it->second;
+    if (auto it = state.find("dfsph.dt_limit"); it != state.end())
+      dt_limit_ = it->second > 0.0 ? it->second : std::numeric_limits<double>::infinity();
   }
-  /// This rank's limit on the next step (infinite without the wall force).
+  /// The limit on the next step (the same on every rank; infinite: none).
   double time_step_limit() const { return dt_limit_; }
 
   /// First phase: density and factors at the new positions, then the divergence solve.
@@ -260,6 +261,9 @@ class DfsphSolver {
     const double h = s_.smoothing;
     if (vmax > 0.0) limit = std::min(limit, s_.cfl * h / vmax);
     if (amax > 0.0) limit = std::min(limit, s_.cfl * std::sqrt(h / amax));
+    // The MIN over ranks here (the stepper's own reduction then changes nothing): the limit is
+    // state a checkpoint saves, which must be the same on every rank.
+    MPI_Allreduce(MPI_IN_PLACE, &limit, 1, MPI_DOUBLE, MPI_MIN, ctx.comm);
     return limit;
   }
 
