@@ -33,6 +33,9 @@ endforeach()
 # Known failure (measured 2026-12-15, 2 ranks): DFSPH's error does not fall with resolution,
 # 0.0287 -> 0.0447 -> 0.0406 at dx 0.5/10, 0.5/15, 0.5/20 after 1 s (WCSPH 1.18 -> 0.772 ->
 # 0.254, PCISPH 0.113 -> 0.0472 -> 0.0454 pass). ctest counts it as passing while it fails.
+# With the defaults of 2026-12-17 (omega 0.8, wall force with its step limit), 2 ranks:
+# 0.0378 -> 0.0888 -> 0.0742 (omega 0.8 without the force: 0.0292 -> 0.0625; omega 0.5 with
+# it: 0.0251 -> 0.0838, first two resolutions only).
 set_tests_properties(convergence_hydrostatic_dfsph PROPERTIES WILL_FAIL TRUE
                      LABELS "convergence;known_failure")
 # Taylor-Green vortex (WCSPH): the amplitude error against U exp(-8 pi^2 nu t / L^2) falls at every
