@@ -51,6 +51,12 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   MPI_Allreduce(r.timer_seconds.data(), r.timer_max.data(), n, MPI_DOUBLE, MPI_MAX, comm);
   MPI_Allreduce(r.timer_seconds.data(), r.timer_mean.data(), n, MPI_DOUBLE, MPI_SUM, comm);
   for (double& t : r.timer_mean) t /= nranks;
+  r.timer_cpu.resize(static_cast<std::size_t>(n), 0.0);
+  r.timer_cpu_max.assign(static_cast<std::size_t>(n), 0.0);
+  r.timer_cpu_mean.assign(static_cast<std::size_t>(n), 0.0);
+  MPI_Allreduce(r.timer_cpu.data(), r.timer_cpu_max.data(), n, MPI_DOUBLE, MPI_MAX, comm);
+  MPI_Allreduce(r.timer_cpu.data(), r.timer_cpu_mean.data(), n, MPI_DOUBLE, MPI_SUM, comm);
+  for (double& t : r.timer_cpu_mean) t /= nranks;
   // Communication share: time in migration, halo build and refresh over the wall time.
   double comm_max = r.comm_seconds, bytes = r.bytes_sent;
   MPI_Allreduce(MPI_IN_PLACE, &comm_max, 1, MPI_DOUBLE, MPI_MAX, comm);
@@ -109,7 +115,10 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   j["phases"] = r.phases;
   j["timers"] = Json::object();
   for (std::size_t k = 0; k < r.timer_names.size(); ++k)
-    j["timers"][r.timer_names[k]] = {{"max", r.timer_max[k]}, {"mean", r.timer_mean[k]}};
+    j["timers"][r.timer_names[k]] = {{"max", r.timer_max[k]},
+                                     {"mean", r.timer_mean[k]},
+                                     {"cpu_max", r.timer_cpu_max[k]},
+                                     {"cpu_mean", r.timer_cpu_mean[k]}};
   j["counters"] = Json::object();
   for (const auto& [name, c] : r.counters)
     j["counters"][name] = {{"mean", c.mean()}, {"max", c.max}, {"total", c.total}};

@@ -228,6 +228,7 @@ class Simulation {
 
     if (options_.progress) print_header();
     const double wall0 = MPI_Wtime();
+    MPI_Pcontrol(1);  // a profiling library counts the step loop only (scripts/mpi_profile.c)
     double last_checkpoint_wall = wall0;
     double last_progress = wall0;
     LoopState& st = state_;
@@ -398,6 +399,7 @@ class Simulation {
         }
       }
     }
+    MPI_Pcontrol(0);
     const double wall = MPI_Wtime() - wall0;
     RunReport report = make_report(st.step, st.time, wall, *st.first, st.max_density_error);
     report.status = status_;
@@ -932,6 +934,7 @@ class Simulation {
       });
       timers_.time(t_neigh, [&] {
         neighbours_.build(particles_, grid_, resolved_.support + skin_, wall_lists_);
+        after_build();
       });
       timers_.time(t_halo, [&] {
         swap();
@@ -961,6 +964,7 @@ class Simulation {
       timers_.time(t_halo, [&] { halo_->build(particles_, ghost_fields_); });
       timers_.time(t_neigh, [&] {
         neighbours_.build(particles_, grid_, resolved_.support + skin_, wall_lists_);
+        after_build();
       });
     } else {
       timers_.time(t_halo, [&] {
@@ -970,6 +974,15 @@ class Simulation {
     timers_.time(t_select, [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
     pairs_ += static_cast<double>(neighbours_.total_pairs());
     track_memory();
+  }
+
+  /// After a list build: the counts publish_balance() reports. O(particles), on rebuilds only.
+  void after_build() {
+    const std::size_t n = particles_.size(), nlocal = particles_.n_local;
+    local_fluid_ = 0;
+    for (std::size_t i = 0; i < nlocal; ++i) local_fluid_ += particles_.kind[i] == Kind::Fluid;
+    wall_ghosts_ = 0;
+    for (std::size_t i = nlocal; i < n; ++i) wall_ghosts_ += particles_.kind[i] != Kind::Fluid;
   }
 
   /// The largest capacities the lists and the particle arrays have held (summary "memory").
@@ -1089,13 +1102,20 @@ class Simulation {
   }
 
   /// Balance and halo volume of this step, as run counters (summary.json "counters"): the
-  /// particles of the most loaded rank ("rank_particles_max"; the mean is n / ranks) and the
-  /// ghost copies made by the halo ("ghosts", summed over ranks; "rank_ghosts_max").
+  /// particles of the most loaded rank ("rank_particles_max"; the mean is n / ranks), its
+  /// fluid particles ("rank_fluid_max"), the pairs of this step ("pairs", summed over ranks;
+  /// "rank_pairs_max") and the ghost copies made by the halo ("ghosts", summed over ranks;
+  /// "rank_ghosts_max"; "wall_ghosts": those of boundary particles, summed).
   void publish_balance(PhaseCounters& counters) const {
+    const double pairs = static_cast<double>(neighbours_.total_pairs());
+    counters.sum["pairs"] = pairs;
     if (nranks_ == 1) return;
+    counters.max["rank_pairs_max"] = pairs;
     counters.max["rank_particles_max"] = static_cast<double>(particles_.n_local);
+    counters.max["rank_fluid_max"] = static_cast<double>(local_fluid_);
     const double ghosts = static_cast<double>(particles_.size() - particles_.n_local);
     counters.sum["ghosts"] = ghosts;
+    counters.sum["wall_ghosts"] = static_cast<double>(wall_ghosts_);
     counters.max["rank_ghosts_max"] = ghosts;
   }
 
@@ -1226,6 +1246,7 @@ class Simulation {
     for (const auto& phase : phases_) r.phases.push_back(phase->name());
     r.timer_names = timers_.names();
     r.timer_seconds = timers_.seconds();
+    r.timer_cpu = timers_.cpu_seconds();
     r.comm_seconds = comm_before_.seconds + halo_->stats().seconds;
     r.bytes_sent = static_cast<double>(comm_before_.bytes_sent + halo_->stats().bytes_sent);
     if (rebalances_ > 0)
@@ -1278,6 +1299,7 @@ class Simulation {
   WallLists wall_lists_ = WallLists::None;
   bool cache_w_ = false, cache_g_ = false;
   bool rebuilt_ = false;
+  std::size_t local_fluid_ = 0, wall_ghosts_ = 0;  ///< at the last build (publish_balance)
   std::int64_t next_balance_ = kBalanceInterval, next_sort_ = 0;
   std::vector<Vec<D>> restart_build_;        ///< a restart's list build positions (first step only)
   std::int64_t restart_step_ = -1;           ///< a restart's first step (Verlet lists), else -1

@@ -62,6 +62,8 @@ struct RunReport {
   // Per-section seconds on this rank; write_summary() reduces them over ranks.
   std::vector<std::string> timer_names;
   std::vector<double> timer_seconds, timer_max, timer_mean;
+  /// The same sections' thread CPU seconds (Timers::cpu_seconds), reduced alike.
+  std::vector<double> timer_cpu, timer_cpu_max, timer_cpu_mean;
   double comm_seconds = 0.0, comm_share = 0.0, load_imbalance = 1.0, bytes_sent = 0.0;
   /// Memory (this rank's on entry to write_summary(); there reduced over ranks): peak resident
   /// set (getrusage), and the peaks of the neighbour lists' and the particle arrays' capacities.
