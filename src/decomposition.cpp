@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -25,32 +26,95 @@ Decomposition slab_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
         << layers << " ranks or a larger domain";
     throw std::invalid_argument(msg.str());
   }
+  // The cells in slab order: layer after layer along `axis`, within a layer row by row, rows
+  // along the other axis with fewer cells (`minor`), stacked along the one with more (`major`).
+  int major = -1, minor = -1;
+  for (int k = 0; k < D; ++k) {
+    if (k == axis) continue;
+    if (major < 0 || grid.n(k) > grid.n(major)) {
+      minor = major;
+      major = k;
+    } else if (minor < 0) {
+      minor = k;
+    }
+  }
+  if (major >= 0 && minor >= 0 && grid.n(minor) > grid.n(major)) std::swap(major, minor);
+  const std::int64_t per_layer = grid.size() / layers;
+  auto position = [&](const std::array<int, D>& c) {  // in slab order
+    std::int64_t in_layer = 0;
+    if (major >= 0) in_layer = c[major];
+    if (minor >= 0) in_layer = in_layer * grid.n(minor) + c[minor];
+    return static_cast<std::int64_t>(c[axis]) * per_layer + in_layer;
+  };
+
   std::vector<long long> count(static_cast<std::size_t>(layers), 0);
+  std::vector<std::array<int, D>> coords(local_positions.size());
   for (std::size_t i = 0; i < local_positions.size(); ++i) {
-    const auto c = grid.coords(grid.owning_cell(local_positions[i]));
-    count[static_cast<std::size_t>(c[axis])] += local_work.empty() ? 1 : local_work[i];
+    coords[i] = grid.coords(grid.owning_cell(local_positions[i]));
+    count[static_cast<std::size_t>(coords[i][axis])] += local_work.empty() ? 1 : local_work[i];
   }
   MPI_Allreduce(MPI_IN_PLACE, count.data(), layers, MPI_LONG_LONG, MPI_SUM, comm);
   const long long total = std::accumulate(count.begin(), count.end(), 0LL);
 
-  // Rank r starts at the first layer whose cumulative work reaches r/P of the total; every
-  // rank keeps at least one layer.
-  std::vector<int> first(static_cast<std::size_t>(nranks) + 1, 0);
-  first[static_cast<std::size_t>(nranks)] = layers;
-  long long cumulative = 0;
-  int l = 0;
+  // Rank r starts where the cumulative work (in slab order) comes nearest to r/P of the total:
+  // first the layer that holds that point, then, from the work of that layer's cells, the cell
+  // within it. A cut through whole layers only is off by up to a layer's work (one layer of
+  // the 3D dam break's column holds ~9 % of the fluid: 1.09-1.11 times the mean on one of two
+  // ranks, docs/scaling.md); within a layer it is off by a cell's.
+  std::vector<int> cut_layer(static_cast<std::size_t>(nranks), 0);
+  std::vector<long long> before(static_cast<std::size_t>(nranks), 0);  // work of earlier layers
+  std::vector<int> slot(static_cast<std::size_t>(layers), -1);         // boundary layer -> slot
+  int slots = 0;
+  {
+    long long cumulative = 0;
+    int l = 0;
+    for (int r = 1; r < nranks; ++r) {
+      const double target = static_cast<double>(total) * r / nranks;
+      while (l < layers - 1 && static_cast<double>(cumulative + count[l]) <= target)
+        cumulative += count[l++];
+      cut_layer[r] = l;
+      before[r] = cumulative;
+      if (slot[l] < 0) slot[l] = slots++;
+    }
+  }
+  std::vector<long long> cell_work(static_cast<std::size_t>(slots * per_layer), 0);
+  for (std::size_t i = 0; i < local_positions.size(); ++i) {
+    const int s = slot[static_cast<std::size_t>(coords[i][axis])];
+    if (s < 0) continue;
+    cell_work[static_cast<std::size_t>(s * per_layer + position(coords[i]) % per_layer)] +=
+        local_work.empty() ? 1 : local_work[i];
+  }
+  if (slots > 0)
+    MPI_Allreduce(MPI_IN_PLACE, cell_work.data(), static_cast<int>(cell_work.size()), MPI_LONG_LONG,
+                  MPI_SUM, comm);
+  // first[r]: the slab-order position of rank r's first cell; every rank keeps at least one.
+  const std::int64_t cells = grid.size();
+  std::vector<std::int64_t> first(static_cast<std::size_t>(nranks) + 1, 0);
+  first[static_cast<std::size_t>(nranks)] = cells;
   for (int r = 1; r < nranks; ++r) {
     const double target = static_cast<double>(total) * r / nranks;
-    while (l < layers && static_cast<double>(cumulative + count[l]) <= target)
-      cumulative += count[l++];
-    first[r] = std::clamp(l, first[r - 1] + 1, layers - (nranks - r));
+    const int l = cut_layer[r];
+    const long long* w = cell_work.data() + slot[l] * per_layer;
+    long long cumulative = before[r];
+    std::int64_t best = 0;
+    double best_miss = std::abs(static_cast<double>(cumulative) - target);
+    for (std::int64_t k = 0; k < per_layer; ++k) {
+      cumulative += w[k];
+      const double miss = std::abs(static_cast<double>(cumulative) - target);
+      if (miss < best_miss) {
+        best_miss = miss;
+        best = k + 1;
+      }
+    }
+    first[r] = std::clamp(static_cast<std::int64_t>(l) * per_layer + best, first[r - 1] + 1,
+                          cells - (nranks - r));
   }
-  std::vector<int> layer_rank(static_cast<std::size_t>(layers), 0);
-  for (int r = 0; r < nranks; ++r)
-    for (int k = first[r]; k < first[r + 1]; ++k) layer_rank[static_cast<std::size_t>(k)] = r;
-  std::vector<int> owner(static_cast<std::size_t>(grid.size()));
-  for (std::int64_t cell = 0; cell < grid.size(); ++cell)
-    owner[static_cast<std::size_t>(cell)] = layer_rank[grid.coords(cell)[axis]];
+  std::vector<int> owner(static_cast<std::size_t>(cells));
+  for (std::int64_t cell = 0; cell < cells; ++cell) {
+    const std::int64_t at = position(grid.coords(cell));
+    owner[static_cast<std::size_t>(cell)] =
+        static_cast<int>(std::upper_bound(first.begin(), first.end(), at) - first.begin()) - 1;
+  }
 
   std::ostringstream what;
   what << nranks << " slab" << (nranks > 1 ? "s" : "") << " along "
@@ -118,9 +182,17 @@ Decomposition metis_decomposition(MPI_Comm comm, const CellGrid<D>& grid,
   const long long total = std::accumulate(count.begin(), count.end(), 0LL);
   // Vertex weights: 16 per unit of work plus 1, so empty cells weigh almost nothing but METIS
   // still spreads them (no zero-weight vertices); edge weights: particles at both ends plus 1.
+  // The work is divided by `scale` where its sum would overflow METIS's 32-bit weights (the
+  // measured work is ~80 units per fluid particle, docs/scaling.md): a common factor does not
+  // change the partition's balance, only rounds it.
   constexpr long long kPerParticle = 16;
-  if ((total + 1) * kPerParticle + ncells > std::numeric_limits<idx_t>::max())
-    throw std::invalid_argument("too much work for METIS's 32-bit weights");
+  // A quarter of the 32-bit range for the scaled work, as much for the cells' own weight and
+  // rounding: the vertex weights sum to at most half of it.
+  constexpr long long kHalf = std::numeric_limits<idx_t>::max() / 4;
+  if ((kPerParticle + 1) * ncells > kHalf)
+    throw std::invalid_argument("too many cells for METIS's 32-bit weights");
+  const long long scale = std::max(1LL, (kPerParticle * (total + 1) + kHalf - 1) / kHalf);
+  for (long long& c : count) c = (c + scale - 1) / scale;
 
   std::vector<int> owner(static_cast<std::size_t>(ncells), 0);
   long long edge_cut = 0;
