@@ -196,6 +196,7 @@ void Halo<D>::build(Particles<D>& particles, FieldSet fields) {
     const auto& targets = targets_[static_cast<std::size_t>(grid_.owning_cell(particles.x[i]))];
     for (const Target& t : targets) lists[t.rank].emplace_back(i, t.shift);
   }
+  send_begin_.assign(static_cast<std::size_t>(nranks_) + 1, 0);
   for (int r = 0; r < nranks_; ++r) {
     for (const auto& [i, s] : lists[r]) {
       particles.pack(i, fields, shifts_[s], send[r]);
@@ -203,6 +204,7 @@ void Halo<D>::build(Particles<D>& particles, FieldSet fields) {
       send_shift_.push_back(s);
       send_rank_.push_back(r);
     }
+    send_begin_[r + 1] = send_index_.size();
   }
   for (int r = 0; r < nranks_; ++r)
     if (r != rank_ && !send[r].empty() &&
@@ -220,20 +222,59 @@ void Halo<D>::build(Particles<D>& particles, FieldSet fields) {
   stats_.seconds += now() - t0;
 }
 
+// The message to rank r holds, field after field (FieldSet order), that field's values of the
+// records of the last build to r, in the build's order; the ghosts from rank r sit in the
+// build's order too, after those of the ranks before r. A ghost's mass, id and kind do not
+// change between builds, so they do not travel (they were 3 of the 5 doubles of a density and
+// pressure refresh, 3 of the 4 of a DFSPH pressure refresh: docs/scaling.md).
 template <int D>
 void Halo<D>::refresh(Particles<D>& particles, FieldSet fields) {
   if (fields.empty()) return;
   const double t0 = now();
+  std::size_t width = 0;  // doubles per record
+  fields.for_each([&](Field f) { width += is_vector_field(f) ? D : 1; });
   std::vector<std::vector<double>> send(static_cast<std::size_t>(nranks_));
-  for (std::size_t k = 0; k < send_index_.size(); ++k)
-    particles.pack(send_index_[k], fields, shifts_[send_shift_[k]], send[send_rank_[k]]);
-  const int record = static_cast<int>(Particles<D>::record_size(fields));
+  for (int r = 0; r < nranks_; ++r) {
+    const std::size_t begin = send_begin_[r], end = send_begin_[r + 1];
+    if (begin == end) continue;
+    std::vector<double>& out = send[r];
+    out.resize((end - begin) * width);
+    double* o = out.data();
+    fields.for_each([&](Field f) {
+      if (f == Field::Position) {
+        for (std::size_t k = begin; k < end; ++k) {
+          const Vec<D> value = particles.x[send_index_[k]] + shifts_[send_shift_[k]];
+          for (int c = 0; c < D; ++c) *o++ = value[c];
+        }
+      } else if (is_vector_field(f)) {
+        const std::vector<Vec<D>>& values = particles.vec(f);
+        for (std::size_t k = begin; k < end; ++k)
+          for (int c = 0; c < D; ++c) *o++ = values[send_index_[k]][c];
+      } else {
+        const std::vector<double>& values = particles.scalar(f);
+        for (std::size_t k = begin; k < end; ++k) *o++ = values[send_index_[k]];
+      }
+    });
+  }
   std::vector<int> counts(static_cast<std::size_t>(nranks_), 0);
-  for (int r = 0; r < nranks_; ++r) counts[r] = recv_records_[r] * record;
+  for (int r = 0; r < nranks_; ++r) counts[r] = recv_records_[r] * static_cast<int>(width);
   const std::vector<double> recv = exchange_neighbours(send, counts, true);
-  std::size_t i = particles.n_local;
-  for (const double* in = recv.data(); in < recv.data() + recv.size(); ++i)
-    in = particles.unpack(i, fields, in);
+  const double* in = recv.data();
+  std::size_t first = particles.n_local;  // the first ghost from rank r
+  for (int r = 0; r < nranks_; ++r) {
+    const auto n = static_cast<std::size_t>(recv_records_[r]);
+    fields.for_each([&](Field f) {
+      if (is_vector_field(f)) {
+        std::vector<Vec<D>>& values = particles.vec(f);
+        for (std::size_t q = 0; q < n; ++q)
+          for (int c = 0; c < D; ++c) values[first + q][c] = *in++;
+      } else {
+        std::vector<double>& values = particles.scalar(f);
+        for (std::size_t q = 0; q < n; ++q) values[first + q] = *in++;
+      }
+    });
+    first += n;
+  }
   stats_.seconds += now() - t0;
 }
 

@@ -37,7 +37,8 @@ class Halo {
   /// Collective. Remembers who was sent where, for refresh().
   void build(Particles<D>& particles, FieldSet fields);
 
-  /// Sends fresh values of `fields` to the ghosts made by the last build(). Collective.
+  /// Sends fresh values of `fields` to the ghosts made by the last build(). Collective. Only
+  /// the fields travel (a ghost's mass, id and kind are those of its build), field by field.
   void refresh(Particles<D>& particles, FieldSet fields);
 
   const CommStats& stats() const { return stats_; }
@@ -70,6 +71,7 @@ class Halo {
   std::vector<std::vector<Target>> targets_;  ///< per cell: where its particles go as ghosts
   std::vector<std::size_t> send_index_;       ///< local particle of each ghost record sent,
   std::vector<int> send_shift_, send_rank_;   ///< ... with its image offset and destination
+  std::vector<std::size_t> send_begin_;       ///< records [begin[r], begin[r + 1]) go to rank r
   /// Ranks that own a cell next to one of this rank's cells (the halo relation is symmetric:
   /// the ranks this one sends ghosts to are those it receives ghosts from), ascending.
   std::vector<int> neighbour_ranks_;
