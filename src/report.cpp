@@ -29,6 +29,12 @@ void StepCounters::add(MPI_Comm comm, const PhaseCounters& step) {
                 comm);
   MPI_Allreduce(MPI_IN_PLACE, maxes.data(), static_cast<int>(maxes.size()), MPI_DOUBLE, MPI_MAX,
                 comm);
+  add_reduced(step, sums, maxes);
+}
+
+void StepCounters::add_reduced(const PhaseCounters& step, const std::vector<double>& sums,
+                               const std::vector<double>& maxes) {
+  if (step.sum.empty() && step.max.empty()) return;
   auto record = [&](const std::string& name, double value) {
     Series& s = series_[name];
     s.total += value;

@@ -81,6 +81,45 @@ std::vector<std::string> json_texts(const nlohmann::json& j) {
   return j.get<std::vector<std::string>>();
 }
 
+/// One collective for a record of sums and maxima: `sums` reduced with SUM, `maxes` with MAX,
+/// over all ranks, in place (the diagnostics and the phase counters of a step: one reduction
+/// where they took four). A user-defined operation on one element of a contiguous type, so
+/// the MPI library never splits the record; its first entry says how many sums follow.
+void sum_max_op(void* in, void* inout, int* len, MPI_Datatype* type) {
+  int bytes = 0;
+  MPI_Type_size(*type, &bytes);
+  const auto n = static_cast<std::size_t>(bytes) / sizeof(double);
+  const auto* a = static_cast<const double*>(in);
+  auto* b = static_cast<double*>(inout);
+  for (int e = 0; e < *len; ++e, a += n, b += n) {
+    const auto nsum = static_cast<std::size_t>(a[0]);
+    for (std::size_t k = 1; k <= nsum; ++k) b[k] += a[k];
+    for (std::size_t k = 1 + nsum; k < n; ++k) b[k] = std::max(b[k], a[k]);
+  }
+}
+
+void allreduce_sum_max(MPI_Comm comm, std::vector<double>& sums, std::vector<double>& maxes) {
+  std::vector<double> record;
+  record.reserve(1 + sums.size() + maxes.size());
+  record.push_back(static_cast<double>(sums.size()));
+  record.insert(record.end(), sums.begin(), sums.end());
+  record.insert(record.end(), maxes.begin(), maxes.end());
+  static MPI_Op op = [] {
+    MPI_Op created;
+    MPI_Op_create(&sum_max_op, /*commute=*/1, &created);
+    return created;
+  }();
+  MPI_Datatype type;
+  MPI_Type_contiguous(static_cast<int>(record.size()), MPI_DOUBLE, &type);
+  MPI_Type_commit(&type);
+  MPI_Allreduce(MPI_IN_PLACE, record.data(), 1, type, op, comm);
+  MPI_Type_free(&type);
+  std::copy(record.begin() + 1, record.begin() + 1 + static_cast<std::ptrdiff_t>(sums.size()),
+            sums.begin());
+  std::copy(record.begin() + 1 + static_cast<std::ptrdiff_t>(sums.size()), record.end(),
+            maxes.begin());
+}
+
 /// What the ranks agree on each step about checkpoints (reduced with MAX: any rank's request).
 enum CheckpointRequest : int { kNoRequest = 0, kWallClockDue = 1, kStopSignal = 2 };
 
@@ -91,10 +130,14 @@ enum CheckpointRequest : int { kNoRequest = 0, kWallClockDue = 1, kStopSignal = 
 /// rank's CheckpointRequest on entry, the largest over all ranks on return.
 /// `gap(i)` is a local fluid particle's distance to the walls ({face, nearest wall particle},
 /// in dx; Simulation::wall_gap): their minima ride on the same MAX reduction, negated.
+/// With `counters`, the step's phase counters ride on it too (their sums and maxima over ranks
+/// are returned in `counter_sums`, `counter_maxes`, in the key order of counters->sum, ->max):
+/// the whole step then agrees on everything in one collective.
 template <int D, class Flag, class Gap>
 Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
                      const PhaseList<D>& phases, Flag&& flag, Gap&& gap, double& worst,
-                     int& request) {
+                     int& request, const PhaseCounters* counters, std::vector<double>& counter_sums,
+                     std::vector<double>& counter_maxes) {
   // [mass, momentum x3, kinetic, gravity potential, heat, phase potentials]
   std::array<double, 8> sum{};
   for (const auto& phase : phases) sum[7] += phase->potential_energy();
@@ -121,9 +164,17 @@ Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
       max_err_key[4] = std::max(max_err_key[4], -g_i[1]);
     }
   }
-  MPI_Allreduce(MPI_IN_PLACE, sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(MPI_IN_PLACE, max_err_key.data(), static_cast<int>(max_err_key.size()), MPI_DOUBLE,
-                MPI_MAX, comm);
+  std::vector<double> sums(sum.begin(), sum.end()), maxes(max_err_key.begin(), max_err_key.end());
+  if (counters) {
+    for (const auto& entry : counters->sum) sums.push_back(entry.second);
+    for (const auto& entry : counters->max) maxes.push_back(entry.second);
+  }
+  allreduce_sum_max(comm, sums, maxes);
+  std::copy_n(sums.begin(), sum.size(), sum.begin());
+  std::copy_n(maxes.begin(), max_err_key.size(), max_err_key.begin());
+  counter_sums.assign(sums.begin() + static_cast<std::ptrdiff_t>(sum.size()), sums.end());
+  counter_maxes.assign(maxes.begin() + static_cast<std::ptrdiff_t>(max_err_key.size()),
+                       maxes.end());
   worst = std::isfinite(max_err_key[1]) ? -max_err_key[1] : 0.0;
   request = static_cast<int>(max_err_key[2]);
   Diagnostics d;
@@ -247,18 +298,20 @@ class Simulation {
     });
 
     for (;;) {
-      prepare_neighbours(st.step, {t_migrate, t_halo, t_neigh, t_select});
-
       // The step about to be taken, from the velocities and the accelerations of the last
-      // step (known before the phases run: PCISPH and the hybrid's Newmark step need it).
+      // step (known before the phases run: PCISPH and the hybrid's Newmark step need it); its
+      // maxima also say whether the Verlet lists still hold.
       double dt = 0.0;
+      StepMaxima maxima;
       timers_.time(t_int, [&] {
+        maxima = step_maxima(st.step);
         // The steps left to t_end share the remaining time evenly, so the run never ends on a
         // sliver of a step (PCISPH's pressure scales like 1/dt^2).
         const double remaining = t_end - st.time;
-        dt = time_step();
+        dt = time_step(maxima);
         if (remaining > 0) dt = remaining / std::ceil(remaining / dt * (1.0 - 1e-12));
       });
+      prepare_neighbours(st.step, maxima.moved, {t_migrate, t_halo, t_neigh, t_select});
       // The final evaluation: the state at t_end is evaluated for output, no step follows.
       const bool last =
           st.time + eps_t >= t_end || (case_.time.max_steps > 0 && st.step >= case_.time.max_steps);
@@ -291,6 +344,14 @@ class Simulation {
       Diagnostics diag;
       std::string diverged;      // the watchdog: a diverged state is reported, never written
       int request = kNoRequest;  // checkpoint requests ride on the diagnostics' reduction
+      std::vector<double> counter_sums, counter_maxes;  // the counters, reduced with them
+      // The step's counters, recorded where the step ends (not on a diverged step).
+      auto record_counters = [&] {
+        if (post_integrate)
+          counters_.add(comm_, ctx.counters);
+        else
+          counters_.add_reduced(ctx.counters, counter_sums, counter_maxes);
+      };
       timers_.time(t_diag, [&] {
         if (options_.signal_at_step == st.step && rank_ == 0) std::raise(SIGUSR1);
         if (g_stop_signal != 0)
@@ -299,9 +360,11 @@ class Simulation {
                  MPI_Wtime() - last_checkpoint_wall >= options_.checkpoint_every_wall)
           request = kWallClockDue;
         double worst = 0.0;
+        // The counters are complete here unless a post-integrate phase adds to them.
         diag = diagnose(
             comm_, particles_, case_, phases_, [&](std::size_t i) { return watchdog_key(i); },
-            [&](std::size_t i) { return wall_gap(i); }, worst, request);
+            [&](std::size_t i) { return wall_gap(i); }, worst, request,
+            post_integrate ? nullptr : &ctx.counters, counter_sums, counter_maxes);
         if (!st.first) st.first = diag;
         diverged = watchdog(diag, *st.first, worst);
       });
@@ -342,7 +405,7 @@ class Simulation {
           st.next_output += case_.output.interval;
       }
       if (last) {
-        counters_.add(comm_, ctx.counters);
+        record_counters();
         break;
       }
 
@@ -353,7 +416,7 @@ class Simulation {
         });
         run_hook(Hook::PostIntegrate, ctx);
       }
-      counters_.add(comm_, ctx.counters);
+      record_counters();
       st.time += dt;
       ++st.step;
 
@@ -833,10 +896,11 @@ class Simulation {
           face = std::min(face, side == 0 ? x[k] - case_.domain.lo[k] : case_.domain.hi[k] - x[k]);
       }
     double near2 = kInf;
-    neighbours_.for_each(i, [&](std::uint32_t j, std::size_t) {
-      if (particles_.kind[j] != Kind::Fluid)
-        near2 = std::min(near2, (x - particles_.x[j]).squaredNorm());
-    });
+    if (near_wall_[i])  // no boundary particle among its pairs otherwise (after_build())
+      neighbours_.for_each(i, [&](std::uint32_t j, std::size_t) {
+        if (particles_.kind[j] != Kind::Fluid)
+          near2 = std::min(near2, (x - particles_.x[j]).squaredNorm());
+      });
     return {face / dx, std::sqrt(near2) / dx};
   }
 
@@ -911,16 +975,38 @@ class Simulation {
   // step on every rank (a MAX reduction), as bitwise rank independence needs. In between,
   // only the ghosts' fields are refreshed. Every step selects the pairs inside the support.
 
-  /// Whether the lists built at the last rebuild still hold every pair within the support.
-  bool lists_valid(std::int64_t step) const {
+  /// Whether the lists built at the last rebuild still hold every pair within the support,
+  /// given the largest displacement since that build over all ranks (StepMaxima::moved).
+  bool lists_valid(std::int64_t step, double moved) const {
     if (step == 0 || skin_ <= 0.0) return false;
-    double moved = neighbours_.displacement(particles_);
-    MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, comm_);
     return 2.0 * moved <= skin_;
   }
 
+  /// What a step needs to know from every rank before it starts, in one MAX reduction: the
+  /// largest displacement since the last list build (Verlet lists), the fastest fluid
+  /// particle, the largest acceleration and the phases' own step limit (negated). One
+  /// collective instead of two (the rebuild check and time_step() each had their own).
+  struct StepMaxima {
+    double moved = 0.0, v = 0.0, a = 0.0, limit = std::numeric_limits<double>::infinity();
+  };
+  StepMaxima step_maxima(std::int64_t step) const {
+    double limit = std::numeric_limits<double>::infinity();
+    for (const auto& phase : phases_) limit = std::min(limit, phase->time_step_limit());
+    std::array<double, 4> m{0.0, 0.0, 0.0, -limit};
+    // No lists yet at step 0 (or the restart's first step, which uses its saved lists).
+    if (step != 0 && skin_ > 0.0 && step != restart_step_)
+      m[0] = neighbours_.displacement(particles_);
+    for (std::size_t i = 0; i < particles_.n_local; ++i) {
+      if (particles_.kind[i] != Kind::Fluid) continue;
+      m[1] = std::max(m[1], particles_.v[i].norm());
+      m[2] = std::max(m[2], particles_.a[i].norm());
+    }
+    MPI_Allreduce(MPI_IN_PLACE, m.data(), 4, MPI_DOUBLE, MPI_MAX, comm_);
+    return {m[0], m[1], m[2], -m[3]};
+  }
+
   /// Timer sections: migrate, halo, neighbours (candidate search), neighbour-select.
-  void prepare_neighbours(std::int64_t step, std::array<std::size_t, 4> timer) {
+  void prepare_neighbours(std::int64_t step, double moved, std::array<std::size_t, 4> timer) {
     const auto [t_migrate, t_halo, t_neigh, t_select] = timer;
     if (skin_ > 0 && step == restart_step_) {
       // A restart's first step: the lists of the interrupted run's last build.
@@ -948,7 +1034,7 @@ class Simulation {
       track_memory();
       return;
     }
-    rebuilt_ = !lists_valid(step);
+    rebuilt_ = !lists_valid(step, moved);
     if (rebuilt_) {
       timers_.time(t_migrate, [&] {
         if (step >= next_balance_) {
@@ -976,13 +1062,69 @@ class Simulation {
     track_memory();
   }
 
-  /// After a list build: the counts publish_balance() reports. O(particles), on rebuilds only.
+  /// After a list build, at the build's positions: the counts publish_balance() reports and
+  /// which local fluid particles may have a boundary particle among their pairs until the
+  /// next build (near_wall_, for wall_gap()): those with one in the 3^D cells around their
+  /// cell. A pair within the support now lay within support + skin / 2 at the build (each
+  /// partner moved at most skin / 2, walls not at all), inside the cell edge (>= support +
+  /// skin): the wall then sat in a neighbouring cell. O(particles), on rebuilds only.
   void after_build() {
     const std::size_t n = particles_.size(), nlocal = particles_.n_local;
     local_fluid_ = 0;
     for (std::size_t i = 0; i < nlocal; ++i) local_fluid_ += particles_.kind[i] == Kind::Fluid;
     wall_ghosts_ = 0;
     for (std::size_t i = nlocal; i < n; ++i) wall_ghosts_ += particles_.kind[i] != Kind::Fluid;
+    near_wall_.assign(nlocal, 0);
+    if (!case_.walls.any()) return;
+    // A box of cells (unclamped coordinates: walls and images lie outside the domain) around
+    // everything this rank holds, one empty layer on each side.
+    std::array<int, D> lo, dims;
+    lo.fill(std::numeric_limits<int>::max());
+    std::array<int, D> hi;
+    hi.fill(std::numeric_limits<int>::min());
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < D; ++k) {
+        const int c = grid_.coord(particles_.x[i], k);
+        lo[k] = std::min(lo[k], c);
+        hi[k] = std::max(hi[k], c);
+      }
+    if (n == 0) return;
+    std::size_t cells = 1;
+    for (int k = 0; k < D; ++k) {
+      lo[k] -= 1;
+      dims[k] = hi[k] - lo[k] + 2;
+      cells *= static_cast<std::size_t>(dims[k]);
+    }
+    auto key_of = [&](const Vec<D>& x) {
+      std::size_t key = 0;
+      for (int k = D - 1; k >= 0; --k)
+        key = key * static_cast<std::size_t>(dims[k]) +
+              static_cast<std::size_t>(grid_.coord(x, k) - lo[k]);
+      return key;
+    };
+    std::vector<char> wall_cell(cells, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (particles_.kind[i] != Kind::Fluid) wall_cell[key_of(particles_.x[i])] = 1;
+    std::array<std::ptrdiff_t, D == 1 ? 3 : D == 2 ? 9 : 27> stencil;
+    for (std::size_t s = 0; s < stencil.size(); ++s) {
+      std::ptrdiff_t off = 0, stride = 1;
+      int rest = static_cast<int>(s);
+      for (int k = 0; k < D; ++k) {
+        off += (rest % 3 - 1) * stride;
+        stride *= dims[k];
+        rest /= 3;
+      }
+      stencil[s] = off;
+    }
+    for (std::size_t i = 0; i < nlocal; ++i) {
+      if (particles_.kind[i] != Kind::Fluid) continue;
+      const auto key = static_cast<std::ptrdiff_t>(key_of(particles_.x[i]));
+      for (const std::ptrdiff_t off : stencil)
+        if (wall_cell[static_cast<std::size_t>(key + off)]) {
+          near_wall_[i] = 1;
+          break;
+        }
+    }
   }
 
   /// The largest capacities the lists and the particle arrays have held (summary "memory").
@@ -1046,16 +1188,16 @@ class Simulation {
     particles_.n_local = particles_.size();
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
     if (case_.walls.any() && !walls_cover_support(case_)) set_wall_masses();
+    recut_at_measured_work();
   }
 
   // --- decomposition (slabs or METIS, case key `decomposition`) ------------------------------
 
-  /// The work of one particle for the decomposition, in rough units of pair visits per step.
-  /// A fluid particle runs every phase over its neighbours (walls included); a wall particle
-  /// costs its own list only when some phase reads wall lists (Adami wall pressure), and
-  /// otherwise little more than its place in the cells and the halo. Weighing walls like fluid
-  /// gave the 3D dam break (39,366 fluid, 56,984 wall particles) a time imbalance of 1.59 on two
-  /// slabs (docs/scaling.md).
+  /// The work of one particle for the decomposition before any list is built (the scene's
+  /// set-up and a restart), by kind: a fluid particle runs every phase over its neighbours
+  /// (walls included); a wall particle costs its own list only when some phase reads wall
+  /// lists, and otherwise little more than its place in the cells and the halo. Replaced by
+  /// measured_work() as soon as lists exist.
   int work_of(Kind kind) const {
     if (kind == Kind::Fluid) return kFluidWork;
     return wall_lists_ != WallLists::None ? kWallListWork : kWallWork;
@@ -1069,6 +1211,29 @@ class Simulation {
   }
   static constexpr int kFluidWork = 8, kWallListWork = 4, kWallWork = 1;
 
+  /// The work of every local particle from the pairs of the lists' last selection (aligned
+  /// with the locals: no particle joins, leaves or moves in storage between two rebuilds), in
+  /// units of a wall pair visit: a fluid pair counts 2 (every phase loops over a fluid
+  /// particle's pairs; the walls' own lists are read by one loop, the wall pressure of PCISPH
+  /// and DFSPH), a particle with a list 8 besides (its per-particle work: equation of state,
+  /// integration, diagnostics), a wall without a list 1 (cells, halo, the loops that skip it).
+  /// Measured on the 3D dam break (docs/scaling.md, "3D dam break, 1 -> 2 ranks"): the kind
+  /// weights (fluid 8, wall 4 or 1) put 10-40 % more work on one of two slabs; these leave
+  /// the ranks' compute CPU within a few per cent. Falls back to work_of() without lists.
+  std::vector<int> measured_work() const {
+    const std::size_t n = particles_.n_local;
+    if (neighbours_.size() != n) return work_of(particles_.kind, n);
+    std::vector<int> work(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool fluid = particles_.kind[i] == Kind::Fluid;
+      const bool listed = fluid || wall_lists_ != WallLists::None;
+      const auto pairs = static_cast<int>(neighbours_.count(i));
+      work[i] = listed ? kListWork + (fluid ? 2 : 1) * pairs : kWallWork;
+    }
+    return work;
+  }
+  static constexpr int kListWork = 8;
+
   /// The cell -> rank map the case asks for, from the work of `positions` (this rank's share,
   /// `work` aligned with it; the sums are reduced over ranks inside). Collective.
   Decomposition decompose(const std::vector<Vec<D>>& positions,
@@ -1078,21 +1243,42 @@ class Simulation {
     return slab_decomposition<D>(comm_, grid_, positions, work, longest_axis(grid_));
   }
 
+  /// Whether the most loaded rank holds more than decomposition.imbalance times the mean of
+  /// `work` (this rank's share). Collective.
+  bool unbalanced(const std::vector<int>& work) const {
+    long long most = 0;
+    for (int w : work) most += w;
+    long long total = most;
+    MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_LONG_LONG, MPI_MAX, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, &total, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+    return static_cast<double>(most) >
+           case_.decomposition.imbalance * static_cast<double>(total) / nranks_;
+  }
+
+  /// The set-up's decomposition (by kind) re-cut at the work measured on it: ghosts and
+  /// candidate lists are built once on the scene as placed, each particle's work read from its
+  /// pairs (measured_work()), and the cells re-assigned by it. Set-up only (before the first
+  /// step, which builds its own lists); results do not depend on it.
+  void recut_at_measured_work() {
+    if (nranks_ == 1) return;
+    halo_->build(particles_, {});
+    neighbours_.build(particles_, grid_, resolved_.support + skin_, wall_lists_);
+    neighbours_.select(particles_, kernel_, false, false);
+    particles_.drop_ghosts();
+    decomposition_ = decompose(particles_.x, measured_work());
+    halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
+    halo_->migrate(particles_);
+    halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);  // its traffic: the steps'
+  }
+
   /// Re-partitions (slabs re-cut at the current quantiles of the work, or METIS on the current
   /// work per cell) when the most loaded rank holds more than decomposition.imbalance times the
-  /// mean work (the flow moves particles between subdomains). Results do not change, only who
-  /// computes them.
+  /// mean work (the flow moves particles between subdomains). The work is measured on the
+  /// lists of the last steps (measured_work()). Results do not change, only who computes them.
   void rebalance() {
     if (nranks_ == 1) return;
-    const std::vector<int> work = work_of(particles_.kind, particles_.n_local);
-    long long counts[2] = {0, 0};
-    for (int w : work) counts[0] += w;
-    counts[1] = counts[0];
-    MPI_Allreduce(MPI_IN_PLACE, &counts[0], 1, MPI_LONG_LONG, MPI_MAX, comm_);
-    MPI_Allreduce(MPI_IN_PLACE, &counts[1], 1, MPI_LONG_LONG, MPI_SUM, comm_);
-    if (static_cast<double>(counts[0]) <=
-        case_.decomposition.imbalance * static_cast<double>(counts[1]) / nranks_)
-      return;
+    const std::vector<int> work = measured_work();
+    if (!unbalanced(work)) return;
     particles_.drop_ghosts();
     decomposition_ = decompose(particles_.x, work);
     comm_before_.seconds += halo_->stats().seconds;
@@ -1155,24 +1341,14 @@ class Simulation {
   }
 
   /// Fixed dt, or the CFL limit from the sound speed, the fastest particle and the largest
-  /// acceleration (Monaghan 1992's force criterion). The same on every rank.
-  double time_step() const {
+  /// acceleration (Monaghan 1992's force criterion), from the step's maxima over all ranks
+  /// (step_maxima()): the same on every rank.
+  double time_step(const StepMaxima& m) const {
     if (case_.time.dt) return *case_.time.dt;
-    double limit = std::numeric_limits<double>::infinity();  // the phases' own limits
-    for (const auto& phase : phases_) limit = std::min(limit, phase->time_step_limit());
-    // One reduction for all three: the phases' limit enters the MAX negated.
-    std::array<double, 3> vmax_amax{0.0, 0.0, -limit};
-    for (std::size_t i = 0; i < particles_.n_local; ++i) {
-      if (particles_.kind[i] != Kind::Fluid) continue;
-      vmax_amax[0] = std::max(vmax_amax[0], particles_.v[i].norm());
-      vmax_amax[1] = std::max(vmax_amax[1], particles_.a[i].norm());
-    }
-    MPI_Allreduce(MPI_IN_PLACE, vmax_amax.data(), 3, MPI_DOUBLE, MPI_MAX, comm_);
-    limit = -vmax_amax[2];
-    if (std::isfinite(limit)) return std::min(limit, resolved_.dt_max);
+    if (std::isfinite(m.limit)) return std::min(m.limit, resolved_.dt_max);
     const double h = resolved_.smoothing;
-    double dt = case_.time.cfl * h / (resolved_.c0 + vmax_amax[0]);
-    if (vmax_amax[1] > 0) dt = std::min(dt, case_.time.cfl * std::sqrt(h / vmax_amax[1]));
+    double dt = case_.time.cfl * h / (resolved_.c0 + m.v);
+    if (m.a > 0) dt = std::min(dt, case_.time.cfl * std::sqrt(h / m.a));
     return std::min(dt, resolved_.dt_max);  // the method's limit (dfsph: no sound speed)
   }
 
@@ -1299,6 +1475,7 @@ class Simulation {
   WallLists wall_lists_ = WallLists::None;
   bool cache_w_ = false, cache_g_ = false;
   bool rebuilt_ = false;
+  std::vector<char> near_wall_;  ///< per local fluid particle: a wall may be a pair (after_build)
   std::size_t local_fluid_ = 0, wall_ghosts_ = 0;  ///< at the last build (publish_balance)
   std::int64_t next_balance_ = kBalanceInterval, next_sort_ = 0;
   std::vector<Vec<D>> restart_build_;        ///< a restart's list build positions (first step only)

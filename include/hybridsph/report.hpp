@@ -43,6 +43,10 @@ class StepCounters {
   };
   /// Collective. Every rank must publish the same keys (phases set their keys every step).
   void add(MPI_Comm comm, const PhaseCounters& step);
+  /// The same with the step's values already reduced over ranks: `sums` and `maxes` in the key
+  /// order of step.sum and step.max (the stepper reduces them with its diagnostics).
+  void add_reduced(const PhaseCounters& step, const std::vector<double>& sums,
+                   const std::vector<double>& maxes);
   const std::map<std::string, Series>& series() const { return series_; }
   /// The series of an earlier part of the run (a restart from a checkpoint).
   void restore(std::map<std::string, Series> series) { series_ = std::move(series); }
