@@ -43,6 +43,10 @@ class StepCounters {
   };
   /// Collective. Every rank must publish the same keys (phases set their keys every step).
   void add(MPI_Comm comm, const PhaseCounters& step);
+  /// The same with the step's values already reduced over ranks: `sums` and `maxes` in the key
+  /// order of step.sum and step.max (the stepper reduces them with its diagnostics).
+  void add_reduced(const PhaseCounters& step, const std::vector<double>& sums,
+                   const std::vector<double>& maxes);
   const std::map<std::string, Series>& series() const { return series_; }
   /// The series of an earlier part of the run (a restart from a checkpoint).
   void restore(std::map<std::string, Series> series) { series_ = std::move(series); }
@@ -62,6 +66,8 @@ struct RunReport {
   // Per-section seconds on this rank; write_summary() reduces them over ranks.
   std::vector<std::string> timer_names;
   std::vector<double> timer_seconds, timer_max, timer_mean;
+  /// The same sections' thread CPU seconds (Timers::cpu_seconds), reduced alike.
+  std::vector<double> timer_cpu, timer_cpu_max, timer_cpu_mean;
   double comm_seconds = 0.0, comm_share = 0.0, load_imbalance = 1.0, bytes_sent = 0.0;
   /// Memory (this rank's on entry to write_summary(); there reduced over ranks): peak resident
   /// set (getrusage), and the peaks of the neighbour lists' and the particle arrays' capacities.
