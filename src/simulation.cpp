@@ -1032,8 +1032,11 @@ class Simulation {
       restart_step_ = -1;
       // The interrupted run rebuilt here if some particle had moved more than half the skin
       // since that build: then so does this one (the candidates' order follows the cells at
-      // the build, so keeping the old lists would change the order of the sums).
-      if (lists_valid(step)) {
+      // the build, so keeping the old lists would change the order of the sums). step_maxima()
+      // could not measure that displacement before the lists existed: measured here, once.
+      moved = neighbours_.displacement(particles_);
+      MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, comm_);
+      if (lists_valid(step, moved)) {
         rebuilt_ = true;
         timers_.time(t_select,
                      [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
