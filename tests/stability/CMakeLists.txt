@@ -61,6 +61,16 @@ stability_case(drop_into_pool ${STABILITY_DIR}/cases/drop_into_pool_box_2d.yaml 
 stability_case(slosh_impact ${STABILITY_DIR}/cases/slosh_impact_2d.yaml small_fast small_slow)
 stability_case(wall_impact ${STABILITY_DIR}/cases/wall_impact_2d.yaml small_fast small_slow)
 stability_case(thin_sheet ${STABILITY_DIR}/cases/thin_sheet_2d.yaml small_fast small_slow)
+# The issue's own scenes (issue 10, item 6), at their hydrostatic start: the circular drop into a
+# pool (impact at t = 0.175 s, 1.72 m/s; the crown and jet until 0.5 s) and the linear slosh of a
+# tilted surface (period 1.182 s; one period fast, the case's 2.5 s slow).
+set(circle_fast "resolution.dx=0.02" "time.end=0.5" "output.interval=0.5")
+set(circle_slow "time.end=0.6" "output.interval=0.6")
+set(slosh_fast "resolution.dx=0.025" "time.end=1.2" "output.interval=1.2")
+set(slosh_slow "output.interval=2.5")
+stability_case(drop_circle ${HYBRIDSPH_SOURCE_DIR}/cases/drop_into_pool_2d.yaml circle_fast
+               circle_slow)
+stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fast slosh_slow)
 
 # Known failures (measured 2026-12-15, 2 ranks, fast variants; docs/method.md, "Walls"):
 # eos thin sheet: contained (0.37 dx) but the booked energy rises by 13.9 J = 11.7 % of |E(0)|
