@@ -92,6 +92,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -142,10 +143,16 @@ class ExactErrorSum {
     sum_[1] += 1;
     max_ = std::max(max_, e);
   }
-  /// Collective: the sums and the maximum over all ranks.
+  /// Collective: the sums and the maximum over all ranks, in one reduction (a solver pass
+  /// makes one: DFSPH's iterations were two collectives each). The maximum is non-negative (it
+  /// starts at 0), so its IEEE bit pattern as an integer orders as the value does, and travels
+  /// in the same int64 buffer under an integer MAX: exact, like the sums.
   void reduce(MPI_Comm comm) {
-    MPI_Allreduce(MPI_IN_PLACE, sum_, 2, MPI_INT64_T, MPI_SUM, comm);
-    MPI_Allreduce(MPI_IN_PLACE, &max_, 1, MPI_DOUBLE, MPI_MAX, comm);
+    std::int64_t buf[3] = {sum_[0], sum_[1], std::bit_cast<std::int64_t>(max_)};
+    MPI_Allreduce(MPI_IN_PLACE, buf, 3, MPI_INT64_T, sum_sum_max(), comm);
+    sum_[0] = buf[0];
+    sum_[1] = buf[1];
+    max_ = std::bit_cast<double>(buf[2]);
   }
   double average() const {
     return sum_[1] > 0
@@ -158,6 +165,25 @@ class ExactErrorSum {
  private:
   std::int64_t sum_[2] = {0, 0};  ///< sum of the rounded errors (units of 2^-32), count
   double max_ = 0.0;
+
+  /// (sum, count, max) triples of int64: sums of the first two, max of the third.
+  static void combine(void* in, void* inout, int* len, MPI_Datatype*) {
+    const auto* a = static_cast<const std::int64_t*>(in);
+    auto* b = static_cast<std::int64_t*>(inout);
+    for (int k = 0; k + 2 < *len; k += 3) {
+      b[k] += a[k];
+      b[k + 1] += a[k + 1];
+      b[k + 2] = std::max(b[k + 2], a[k + 2]);
+    }
+  }
+  static MPI_Op sum_sum_max() {
+    static const MPI_Op op = [] {
+      MPI_Op o;
+      MPI_Op_create(&combine, /*commute=*/1, &o);
+      return o;
+    }();
+    return op;
+  }
 };
 
 /// The state both DFSPH phases share within a step (factors, scratch) and between steps (the
