@@ -32,6 +32,7 @@
 #include "hybridsph/output.hpp"
 #include "hybridsph/scene.hpp"
 #include "hybridsph/simulation.hpp"
+#include "support/reference.hpp"
 #include "support/run_support.hpp"
 
 #include <gtest/gtest.h>
@@ -261,35 +262,7 @@ TEST(Liquid, ViscousSloshLevels) {
 
 // --- dam break -------------------------------------------------------------------------------
 
-/// Martin & Moyce (1952), both column widths, sorted by T.
-/// The file is the project brief's (../shared/reference beside the repository, or one level up
-/// for a worktree); HYBRIDSPH_REFERENCE_DIR overrides. Missing data fails the test.
-std::vector<std::pair<double, double>> martin_moyce() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("HYBRIDSPH_REFERENCE_DIR")) dirs.emplace_back(env);
-  dirs.push_back(std::string(HYBRIDSPH_SOURCE_DIR) + "/../shared/reference");
-  dirs.push_back(std::string(HYBRIDSPH_SOURCE_DIR) + "/../../shared/reference");
-  std::ifstream in;
-  for (const auto& d : dirs) {
-    in.open(d + "/dam_break_surge_front.csv");
-    if (in) break;
-    in.clear();
-  }
-  std::vector<std::pair<double, double>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("martin_moyce_1952,", 0) != 0) continue;
-    std::stringstream s(line);
-    std::string src, width, T, Z;
-    std::getline(s, src, ',');
-    std::getline(s, width, ',');
-    std::getline(s, T, ',');
-    std::getline(s, Z, ',');
-    rows.emplace_back(std::stod(T), std::stod(Z));
-  }
-  std::sort(rows.begin(), rows.end());
-  return rows;
-}
+using testing::martin_moyce;
 
 double interpolate(const std::vector<std::pair<double, double>>& rows, double T) {
   for (std::size_t k = 1; k < rows.size(); ++k)

@@ -27,6 +27,7 @@
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
 
+#include "support/reference.hpp"
 #include "support/run_support.hpp"
 
 #include <gtest/gtest.h>
@@ -153,27 +154,7 @@ TEST(DfsphTest, HydrostaticTank) {
   MPI_Barrier(MPI_COMM_WORLD);
 }
 
-/// Martin & Moyce (1952)'s (T, Z) rows of the reference file, sorted by T (empty if missing).
-std::vector<std::pair<double, double>> martin_moyce() {
-  std::vector<std::pair<double, double>> rows;
-  std::filesystem::path dir = HYBRIDSPH_SOURCE_DIR;
-  for (int up = 0; up < 4 && rows.empty(); ++up, dir = dir.parent_path()) {
-    std::ifstream in(dir / ".." / "shared" / "reference" / "dam_break_surge_front.csv");
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.rfind("martin_moyce", 0) != 0) continue;
-      std::stringstream s(line);
-      std::string source, width, T, Z;
-      std::getline(s, source, ',');
-      std::getline(s, width, ',');
-      std::getline(s, T, ',');
-      std::getline(s, Z, ',');
-      rows.emplace_back(std::stod(T), std::stod(Z));
-    }
-  }
-  std::sort(rows.begin(), rows.end());
-  return rows;
-}
+using testing::martin_moyce;
 
 double interpolate(const std::vector<std::pair<double, double>>& rows, double T) {
   if (T <= rows.front().first) return rows.front().second;
