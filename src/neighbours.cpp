@@ -51,33 +51,13 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
 
   // A local box of cells around everything this rank holds (ghosts and periodic images lie
   // outside the domain), aligned with the global grid so that cell membership is global.
-  std::array<int, D> lo, dims;
-  lo.fill(std::numeric_limits<int>::max());
-  std::array<int, D> hi;
-  hi.fill(std::numeric_limits<int>::min());
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < D; ++k) {
-      const int c = grid.coord(particles.x[i], k);
-      lo[k] = std::min(lo[k], c);
-      hi[k] = std::max(hi[k], c);
-    }
-  std::int64_t ncells = 1;
-  for (int k = 0; k < D; ++k) {
-    if (n == 0) lo[k] = hi[k] = 0;
-    lo[k] -= 1;  // one empty layer on each side: the stencil never leaves the box
-    dims[k] = hi[k] - lo[k] + 2;
-    ncells *= dims[k];
-  }
-  auto key_of = [&](const Vec<D>& x) {
-    std::int64_t key = 0;
-    for (int k = D - 1; k >= 0; --k) key = key * dims[k] + (grid.coord(x, k) - lo[k]);
-    return key;
-  };
+  const LocalCellBox<D> box(grid, particles.x);
+  const std::int64_t ncells = box.cells();
 
   // Counting sort by cell, then by global id within each cell (cells hold a handful of
   // particles): the order the determinism rule needs, in O(n). Scratch of this build only.
   std::vector<std::int64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) key[i] = key_of(particles.x[i]);
+  for (std::size_t i = 0; i < n; ++i) key[i] = box.key(particles.x[i]);
   std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(ncells) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(key[i]) + 1];
   for (std::size_t c = 0; c < static_cast<std::size_t>(ncells); ++c)
@@ -101,17 +81,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   for (std::size_t s = 0; s < n; ++s) xs[s] = particles.x[order[s]];
 
   // Stencil offsets in a fixed order.
-  std::array<std::int64_t, D == 1 ? 3 : D == 2 ? 9 : 27> stencil;
-  for (std::size_t s = 0; s < stencil.size(); ++s) {
-    std::int64_t off = 0, stride = 1;
-    int rest = static_cast<int>(s);
-    for (int k = 0; k < D; ++k) {
-      off += (rest % 3 - 1) * stride;
-      stride *= dims[k];
-      rest /= 3;
-    }
-    stencil[s] = off;
-  }
+  const auto stencil = box.stencil();
 
   // Two passes, count then fill, so that the candidates take exactly their size (no growth
   // by doubling, whose slack and reallocation copies would set the peak memory).

@@ -995,7 +995,8 @@ class Simulation {
     double limit = std::numeric_limits<double>::infinity();
     for (const auto& phase : phases_) limit = std::min(limit, phase->time_step_limit());
     std::array<double, 4> m{0.0, 0.0, 0.0, -limit};
-    // No lists yet at step 0 (or the restart's first step, which uses its saved lists).
+    // No lists yet at step 0, nor on a restart's first step (prepare_neighbours() measures
+    // that one after rebuilding the saved lists).
     if (step != 0 && skin_ > 0.0 && step != restart_step_)
       m[0] = neighbours_.displacement(particles_);
     for (std::size_t i = 0; i < particles_.n_local; ++i) {
@@ -1086,51 +1087,18 @@ class Simulation {
     wall_ghosts_ = 0;
     for (std::size_t i = nlocal; i < n; ++i) wall_ghosts_ += particles_.kind[i] != Kind::Fluid;
     near_wall_.assign(nlocal, 0);
-    if (!case_.walls.any()) return;
-    // A box of cells (unclamped coordinates: walls and images lie outside the domain) around
-    // everything this rank holds, one empty layer on each side.
-    std::array<int, D> lo, dims;
-    lo.fill(std::numeric_limits<int>::max());
-    std::array<int, D> hi;
-    hi.fill(std::numeric_limits<int>::min());
+    if (!case_.walls.any() || n == 0) return;
+    // The cells around everything this rank holds (walls and images lie outside the domain).
+    const LocalCellBox<D> box(grid_, particles_.x);
+    std::vector<char> wall_cell(static_cast<std::size_t>(box.cells()), 0);
     for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < D; ++k) {
-        const int c = grid_.coord(particles_.x[i], k);
-        lo[k] = std::min(lo[k], c);
-        hi[k] = std::max(hi[k], c);
-      }
-    if (n == 0) return;
-    std::size_t cells = 1;
-    for (int k = 0; k < D; ++k) {
-      lo[k] -= 1;
-      dims[k] = hi[k] - lo[k] + 2;
-      cells *= static_cast<std::size_t>(dims[k]);
-    }
-    auto key_of = [&](const Vec<D>& x) {
-      std::size_t key = 0;
-      for (int k = D - 1; k >= 0; --k)
-        key = key * static_cast<std::size_t>(dims[k]) +
-              static_cast<std::size_t>(grid_.coord(x, k) - lo[k]);
-      return key;
-    };
-    std::vector<char> wall_cell(cells, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (particles_.kind[i] != Kind::Fluid) wall_cell[key_of(particles_.x[i])] = 1;
-    std::array<std::ptrdiff_t, D == 1 ? 3 : D == 2 ? 9 : 27> stencil;
-    for (std::size_t s = 0; s < stencil.size(); ++s) {
-      std::ptrdiff_t off = 0, stride = 1;
-      int rest = static_cast<int>(s);
-      for (int k = 0; k < D; ++k) {
-        off += (rest % 3 - 1) * stride;
-        stride *= dims[k];
-        rest /= 3;
-      }
-      stencil[s] = off;
-    }
+      if (particles_.kind[i] != Kind::Fluid)
+        wall_cell[static_cast<std::size_t>(box.key(particles_.x[i]))] = 1;
+    const auto stencil = box.stencil();
     for (std::size_t i = 0; i < nlocal; ++i) {
       if (particles_.kind[i] != Kind::Fluid) continue;
-      const auto key = static_cast<std::ptrdiff_t>(key_of(particles_.x[i]));
-      for (const std::ptrdiff_t off : stencil)
+      const std::int64_t key = box.key(particles_.x[i]);
+      for (const std::int64_t off : stencil)
         if (wall_cell[static_cast<std::size_t>(key + off)]) {
           near_wall_[i] = 1;
           break;

@@ -10,7 +10,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace hybridsph {
 
@@ -86,6 +88,60 @@ class CellGrid {
   std::array<double, D> edge_{}, inv_edge_{};
   std::array<bool, D> periodic_{};
   std::int64_t ncells_total_ = 0;
+};
+
+/// A box of the grid's cells around a set of positions (unclamped coordinates: ghosts, walls
+/// and periodic images lie outside the domain), with one empty layer on each side so that the
+/// 3^D stencil around any position of the set stays inside it. Aligned with the global grid,
+/// so cell membership is global. Scratch of one pass over a rank's particles (the neighbour
+/// search, the near-wall flags).
+template <int D>
+class LocalCellBox {
+ public:
+  LocalCellBox(const CellGrid<D>& grid, const std::vector<Vec<D>>& x) : grid_(grid) {
+    std::array<int, D> hi;
+    lo_.fill(std::numeric_limits<int>::max());
+    hi.fill(std::numeric_limits<int>::min());
+    for (const auto& xi : x)
+      for (int k = 0; k < D; ++k) {
+        const int c = grid.coord(xi, k);
+        lo_[k] = std::min(lo_[k], c);
+        hi[k] = std::max(hi[k], c);
+      }
+    for (int k = 0; k < D; ++k) {
+      if (x.empty()) lo_[k] = hi[k] = 0;
+      lo_[k] -= 1;
+      dims_[k] = hi[k] - lo_[k] + 2;
+      cells_ *= dims_[k];
+    }
+  }
+  std::int64_t cells() const { return cells_; }
+  /// The box's linear index of the cell holding x.
+  std::int64_t key(const Vec<D>& x) const {
+    std::int64_t key = 0;
+    for (int k = D - 1; k >= 0; --k) key = key * dims_[k] + (grid_.coord(x, k) - lo_[k]);
+    return key;
+  }
+  /// The key offsets of the 3^D cells around a cell (itself included), in a fixed order.
+  std::array<std::int64_t, D == 1 ? 3 : D == 2 ? 9 : 27> stencil() const {
+    std::array<std::int64_t, D == 1 ? 3 : D == 2 ? 9 : 27> out;
+    for (std::size_t s = 0; s < out.size(); ++s) {
+      std::int64_t off = 0, stride = 1;
+      int rest = static_cast<int>(s);
+      for (int k = 0; k < D; ++k) {
+        off += (rest % 3 - 1) * stride;
+        stride *= dims_[k];
+        rest /= 3;
+      }
+      out[s] = off;
+    }
+    return out;
+  }
+
+ private:
+  const CellGrid<D>& grid_;
+  std::array<int, D> lo_, dims_;
+  std::int64_t cells_ = 1;
 };
 
 }  // namespace hybridsph
