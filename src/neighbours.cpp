@@ -130,18 +130,21 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
     if (particles.kind[i] == Kind::Fluid) x_build_[f++] = particles.x[i];
   std::vector<std::uint32_t>(nlocal + 1, 0).swap(offsets_);
   radius_ = radius;
-  cached_w_ = cached_g_ = false;
+  cached_w_ = cached_g_ = summed_density_ = false;
 }
 
 template <int D>
 void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKernel<D>& kernel,
-                              bool cache_w, bool cache_g) {
+                              bool cache_w, bool cache_g, bool sum_density) {
   const std::size_t nlocal = cand_offsets_.size() - 1;
   const double H = kernel.support();
   const double H2 = H * H;
   const Vec<D>* x = particles.x.data();
   const std::uint32_t* cand = cand_index_.data();
-  const bool cache = cache_w || cache_g;
+  const bool cache = cache_w || cache_g || sum_density;  // kernel values are evaluated
+  const double* masses = particles.m.data();
+  const double w0 = kernel.W(0.0);
+  if (sum_density && density_.size() != nlocal) std::vector<double>(nlocal).swap(density_);
   const std::size_t total = cand_index_.size();
   std::size_t most = 0;  // the most candidates of one particle
   for (std::size_t i = 0; i < nlocal; ++i)
@@ -206,6 +209,13 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
           PairReal* wk = w_.data() + start;
           for (std::size_t k = 0; k < m; ++k) wk[k] = static_cast<PairReal>(w_scratch_[k]);
         }
+        if (sum_density) {
+          double sum = masses[i] * w0;
+          for (std::size_t k = 0; k < m; ++k)
+            sum += masses[out_index[start + k]] *
+                   static_cast<double>(static_cast<PairReal>(w_scratch_[k]));
+          density_[i] = sum;
+        }
       } else {
         for (std::size_t k = begin; k < end; ++k) {
           const std::uint32_t j = cand[k];
@@ -228,8 +238,10 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
   }
   if (!cache_w) release(w_);
   if (!cache_g) release(g_);
+  if (!sum_density) release(density_);
   cached_w_ = cache_w;
   cached_g_ = cache_g;
+  summed_density_ = sum_density;
 }
 
 template <int D>
@@ -243,8 +255,8 @@ template <int D>
 std::size_t NeighbourList<D>::bytes() const {
   return capacity_bytes(cand_offsets_) + capacity_bytes(cand_index_) + capacity_bytes(x_build_) +
          capacity_bytes(offsets_) + capacity_bytes(index_) + capacity_bytes(w_) +
-         capacity_bytes(g_) + capacity_bytes(r2_) + capacity_bytes(w_scratch_) +
-         capacity_bytes(g_scratch_);
+         capacity_bytes(g_) + capacity_bytes(density_) + capacity_bytes(r2_) +
+         capacity_bytes(w_scratch_) + capacity_bytes(g_scratch_);
 }
 
 template <int D>

@@ -1039,8 +1039,9 @@ class Simulation {
       MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, comm_);
       if (lists_valid(step, moved)) {
         rebuilt_ = true;
-        timers_.time(t_select,
-                     [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
+        timers_.time(t_select, [&] {
+          neighbours_.select(particles_, kernel_, cache_w_, cache_g_, sum_density_);
+        });
         pairs_ += static_cast<double>(neighbours_.total_pairs());
         track_memory();
         return;
@@ -1069,7 +1070,9 @@ class Simulation {
         halo_->refresh(particles_, ghost_fields_ | FieldSet{Field::Position, Field::Velocity});
       });
     }
-    timers_.time(t_select, [&] { neighbours_.select(particles_, kernel_, cache_w_, cache_g_); });
+    timers_.time(t_select, [&] {
+      neighbours_.select(particles_, kernel_, cache_w_, cache_g_, sum_density_);
+    });
     pairs_ += static_cast<double>(neighbours_.total_pairs());
     track_memory();
   }
@@ -1123,6 +1126,7 @@ class Simulation {
       }
       cache_w_ = cache_w_ || phase->cached_w();
       cache_g_ = cache_g_ || phase->cached_g();
+      sum_density_ = sum_density_ || phase->summed_density();
     }
   }
   // --- end of the neighbour search -----------------------------------------------------------
@@ -1452,7 +1456,7 @@ class Simulation {
   // Neighbour search (issue 8).
   double skin_ = 0.0;  ///< Verlet skin [m]
   WallLists wall_lists_ = WallLists::None;
-  bool cache_w_ = false, cache_g_ = false;
+  bool cache_w_ = false, cache_g_ = false, sum_density_ = false;
   bool rebuilt_ = false;
   std::vector<char> near_wall_;  ///< per local fluid particle: a wall may be a pair (after_build)
   std::size_t local_fluid_ = 0, wall_ghosts_ = 0;  ///< at the last build (publish_balance)

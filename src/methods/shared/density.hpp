@@ -8,11 +8,16 @@
 
 namespace hybridsph {
 
-/// rho_i = sum_j m_j W_ij over fluid and walls (including i itself), from the kernel values
-/// cached in the neighbour list.
+/// rho_i = sum_j m_j W_ij over fluid and walls (including i itself): the sum the neighbour
+/// list's select() made when a phase asked for it (Phase::summed_density), else from the
+/// kernel values cached in the list. Both sum in list order over the same rounded W.
 template <int D>
 void summation_density(const Particles<D>& p, const NeighbourList<D>& nl,
                        const SmoothingKernel<D>& W, std::vector<double>& rho) {
+  if (nl.summed_density()) {
+    for (std::size_t i = 0; i < p.n_local; ++i) rho[i] = nl.density(i);
+    return;
+  }
   const double w0 = W.W(0.0);
   for (std::size_t i = 0; i < p.n_local; ++i) {
     double sum = p.m[i] * w0;

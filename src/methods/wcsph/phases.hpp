@@ -29,9 +29,12 @@ class TaitPressure : public Phase<D> {
   std::string name() const override { return "density+tait"; }
   /// Wall densities are computed but never read (walls mirror the fluid's p and rho).
   bool wall_neighbours() const override { return false; }
-  /// W is read by this phase alone, but the neighbour list evaluates it vectorised: cached
-  /// (measured: evaluating it in the density loop made the 3D dam break ~14 % slower).
+  /// W is read by this phase alone, in the summation density: the neighbour list sums it as
+  /// it selects the pairs (evaluated vectorised there; evaluating it in the density loop made
+  /// the 3D dam break ~14 % slower), instead of caching 4 B per pair.
+  bool cached_w() const override { return false; }
   bool cached_g() const override { return false; }
+  bool summed_density() const override { return true; }
   FieldSet fields() const override { return {Field::Density, Field::Pressure}; }
   FieldSet refresh_after() const override { return {Field::Density, Field::Pressure}; }
   void run(StepContext<D>& ctx) override {
