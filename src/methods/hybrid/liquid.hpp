@@ -232,6 +232,8 @@ class ProjectionPressure : public Phase<D> {
  public:
   explicit ProjectionPressure(const ProjectionSettings& s) : s_(s) {}
   std::string name() const override { return "projection"; }
+  bool cached_w() const override { return false; }  // reads no cached kernel value
+  bool cached_g() const override { return false; }
   Hook hook() const override { return Hook::PressureSolve; }
   FieldSet reads() const override { return {}; }
   FieldSet fields() const override {

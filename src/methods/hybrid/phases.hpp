@@ -72,6 +72,8 @@ class PotentialPressure : public Phase<D> {
   explicit PotentialPressure(std::shared_ptr<const HybridModel> model)
       : owned_(std::move(model)), model_(*owned_) {}
   std::string name() const override { return "potential"; }
+  bool cached_w() const override { return false; }  // reads no cached kernel value
+  bool cached_g() const override { return false; }
   FieldSet fields() const override { return {Field::Acceleration, Field::Pressure}; }
   void run(StepContext<D>& ctx) override {
     auto& p = ctx.particles;
@@ -209,6 +211,8 @@ class DisplacementDensity : public Phase<D> {
  public:
   explicit DisplacementDensity(double beta1) : beta1_(beta1) {}
   std::string name() const override { return "density(newmark)"; }
+  bool cached_w() const override { return false; }  // reads no cached kernel value
+  bool cached_g() const override { return false; }
   FieldSet fields() const override {
     return {Field::Density, Field::Displacement, Field::AccelPrev, Field::Acceleration};
   }
