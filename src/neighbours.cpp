@@ -35,6 +35,49 @@ std::size_t capacity_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 
+// Candidate code (see neighbours.hpp): each candidate as the int16 step from the previous one
+// (from the particle itself for the first), or, when the step does not fit, kEscape and the
+// index as two 16-bit halves. A step is never 0 (the candidates are distinct and exclude the
+// particle), so kEscape is free.
+constexpr std::int16_t kEscape = std::numeric_limits<std::int16_t>::min();
+
+/// Code words of candidate j after `prev`.
+inline std::size_t code_words(std::int64_t prev, std::uint32_t j) {
+  const std::int64_t step = static_cast<std::int64_t>(j) - prev;
+  return step > kEscape && step <= std::numeric_limits<std::int16_t>::max() ? 1 : 3;
+}
+
+/// Writes candidate j after `prev` at `out`; returns the words written.
+inline std::size_t encode(std::int64_t prev, std::uint32_t j, std::int16_t* out) {
+  const std::int64_t step = static_cast<std::int64_t>(j) - prev;
+  if (step > kEscape && step <= std::numeric_limits<std::int16_t>::max()) {
+    out[0] = static_cast<std::int16_t>(step);
+    return 1;
+  }
+  out[0] = kEscape;
+  out[1] = static_cast<std::int16_t>(static_cast<std::uint16_t>(j & 0xffffu));
+  out[2] = static_cast<std::int16_t>(static_cast<std::uint16_t>(j >> 16));
+  return 3;
+}
+
+/// Calls f(j) for every candidate coded in [begin, end) of particle i, in order.
+template <class F>
+inline void decode(std::size_t i, const std::int16_t* code, std::size_t begin, std::size_t end,
+                   F&& f) {
+  std::int64_t j = static_cast<std::int64_t>(i);
+  for (std::size_t k = begin; k < end;) {
+    const std::int16_t c = code[k++];
+    if (c != kEscape) {
+      j += c;
+    } else {
+      j = static_cast<std::int64_t>(static_cast<std::uint16_t>(code[k])) |
+          (static_cast<std::int64_t>(static_cast<std::uint16_t>(code[k + 1])) << 16);
+      k += 2;
+    }
+    f(static_cast<std::uint32_t>(j));
+  }
+}
+
 }  // namespace
 
 template <int D>
@@ -86,32 +129,36 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   // Two passes, count then fill, so that the candidates take exactly their size (no growth
   // by doubling, whose slack and reallocation copies would set the peak memory).
   const std::size_t nlocal = particles.n_local;
-  release(cand_index_);
+  release(cand_code_);
   std::vector<std::uint32_t>(nlocal + 1, 0).swap(cand_offsets_);
   std::size_t total = 0;
+  n_candidates_ = 0;
+  most_ = 0;
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1) {
       if (total > std::numeric_limits<std::uint32_t>::max())
         throw std::length_error(
-            "neighbour lists: more than 2^32 - 1 candidates on one rank; use more ranks");
+            "neighbour lists: more than 2^32 - 1 candidate words on one rank; use more ranks");
       for (std::size_t i = 0; i < nlocal; ++i) cand_offsets_[i + 1] += cand_offsets_[i];
-      cand_index_.reserve(total);
-      cand_index_.resize(total);
+      cand_code_.reserve(total);
+      cand_code_.resize(total);
     }
     for (std::size_t i = 0; i < nlocal; ++i) {
       const bool fluid = particles.kind[i] == Kind::Fluid;
       if (!fluid && walls == WallLists::None) continue;
       const bool fluid_partners_only = !fluid && walls == WallLists::FluidPartners;
       const Vec<D> xi = particles.x[i];
-      std::size_t out = pass == 1 ? cand_offsets_[i] : 0;
+      std::size_t out = pass == 1 ? cand_offsets_[i] : 0, found = 0;
+      std::int64_t prev = static_cast<std::int64_t>(i);
       for (const std::int64_t off : stencil) {
         const auto c = static_cast<std::size_t>(key[i] + off);
         for (std::size_t s = cell_start[c]; s < cell_start[c + 1]; ++s) {
           const std::uint32_t j = order[s];
           if ((xs[s] - xi).squaredNorm() < r2max && j != i &&
               !(fluid_partners_only && particles.kind[j] != Kind::Fluid)) {
-            if (pass == 1) cand_index_[out] = j;
-            ++out;
+            out += pass == 1 ? encode(prev, j, cand_code_.data() + out) : code_words(prev, j);
+            prev = j;
+            ++found;
           }
         }
       }
@@ -119,6 +166,8 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
         cand_offsets_[i + 1] = static_cast<std::uint32_t>(
             std::min<std::size_t>(out, std::numeric_limits<std::uint32_t>::max()));
         total += out;
+        n_candidates_ += found;
+        most_ = std::max(most_, found);
       }
     }
   }
@@ -140,15 +189,13 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
   const double H = kernel.support();
   const double H2 = H * H;
   const Vec<D>* x = particles.x.data();
-  const std::uint32_t* cand = cand_index_.data();
+  const std::int16_t* code = cand_code_.data();
   const bool cache = cache_w || cache_g || sum_density;  // kernel values are evaluated
   const double* masses = particles.m.data();
   const double w0 = kernel.W(0.0);
   if (sum_density && density_.size() != nlocal) std::vector<double>(nlocal).swap(density_);
-  const std::size_t total = cand_index_.size();
-  std::size_t most = 0;  // the most candidates of one particle
-  for (std::size_t i = 0; i < nlocal; ++i)
-    most = std::max<std::size_t>(most, cand_offsets_[i + 1] - cand_offsets_[i]);
+  const std::size_t total = n_candidates_;
+  const std::size_t most = most_;  // the most candidates of one particle
   if (r2_.size() < most && cache) {
     r2_.resize(most);
     w_scratch_.resize(most);
@@ -161,7 +208,7 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
   auto size_for = [&](std::size_t pairs) {
     const std::size_t n = std::min(total, pairs + pairs / 32 + 256);
     // The compaction below writes every candidate of a particle before it keeps the pairs.
-    grow_to(index_, std::min(total, n + most));
+    grow_to(index_, n + most);
     if (cache_g) grow_to(g_, n);
     if (cache_w) grow_to(w_, n);
   };
@@ -169,8 +216,8 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
     std::size_t pairs = 0;
     for (std::size_t i = 0; i < nlocal; ++i) {
       const Vec<D> xi = x[i];
-      for (std::size_t k = cand_offsets_[i]; k < cand_offsets_[i + 1]; ++k)
-        pairs += (x[cand[k]] - xi).squaredNorm() < H2 ? 1 : 0;
+      decode(i, code, cand_offsets_[i], cand_offsets_[i + 1],
+             [&](std::uint32_t j) { pairs += (x[j] - xi).squaredNorm() < H2 ? 1 : 0; });
     }
     return pairs;
   };
@@ -185,19 +232,19 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
     for (std::size_t i = 0; i < nlocal; ++i) {
       const std::size_t begin = cand_offsets_[i], end = cand_offsets_[i + 1];
       const std::size_t start = out;
-      if (index_.size() < out + (end - begin)) return false;
+      // i's candidates: at most its code words and at most the fullest list's.
+      if (index_.size() < out + std::min(end - begin, most)) return false;
       const Vec<D> xi = x[i];
       // Branch-free compaction: every candidate is written, the count advances only for
       // pairs inside the support.
       if (cache) {
         double* r2 = r2_.data();
-        for (std::size_t k = begin; k < end; ++k) {
-          const std::uint32_t j = cand[k];
+        decode(i, code, begin, end, [&](std::uint32_t j) {
           const double d2 = (x[j] - xi).squaredNorm();
           out_index[out] = j;
           r2[out - start] = d2;
           out += d2 < H2 ? 1 : 0;
-        }
+        });
         const std::size_t m = out - start;
         if ((cache_g && g_.size() < out) || (cache_w && w_.size() < out)) return false;
         kernel.values(r2, w_scratch_.data(), g_scratch_.data(), m);
@@ -217,11 +264,10 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
           density_[i] = sum;
         }
       } else {
-        for (std::size_t k = begin; k < end; ++k) {
-          const std::uint32_t j = cand[k];
+        decode(i, code, begin, end, [&](std::uint32_t j) {
           out_index[out] = j;
           out += (x[j] - xi).squaredNorm() < H2 ? 1 : 0;
-        }
+        });
       }
       offsets_[i + 1] = static_cast<std::uint32_t>(out);
     }
@@ -253,7 +299,7 @@ void NeighbourList<D>::release_pairs() {
 
 template <int D>
 std::size_t NeighbourList<D>::bytes() const {
-  return capacity_bytes(cand_offsets_) + capacity_bytes(cand_index_) + capacity_bytes(x_build_) +
+  return capacity_bytes(cand_offsets_) + capacity_bytes(cand_code_) + capacity_bytes(x_build_) +
          capacity_bytes(offsets_) + capacity_bytes(index_) + capacity_bytes(w_) +
          capacity_bytes(g_) + capacity_bytes(density_) + capacity_bytes(r2_) +
          capacity_bytes(w_scratch_) + capacity_bytes(g_scratch_);
@@ -272,8 +318,13 @@ template <int D>
 void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& grid,
                              double radius) {
   build(particles, grid, radius, WallLists::All);
-  index_ = cand_index_;
-  offsets_ = cand_offsets_;
+  std::vector<std::uint32_t>(n_candidates_).swap(index_);
+  offsets_[0] = 0;
+  for (std::size_t i = 0, out = 0; i + 1 < cand_offsets_.size(); ++i) {
+    decode(i, cand_code_.data(), cand_offsets_[i], cand_offsets_[i + 1],
+           [&](std::uint32_t j) { index_[out++] = j; });
+    offsets_[i + 1] = static_cast<std::uint32_t>(out);
+  }
 }
 
 template <int D>

@@ -104,7 +104,7 @@ class NeighbourList {
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
   std::size_t total_pairs() const { return offsets_.empty() ? 0 : offsets_.back(); }
-  std::size_t total_candidates() const { return cand_index_.size(); }
+  std::size_t total_candidates() const { return n_candidates_; }
   bool cached_w() const { return cached_w_; }
   bool cached_g() const { return cached_g_; }
   bool summed_density() const { return summed_density_; }
@@ -115,10 +115,15 @@ class NeighbourList {
   std::size_t bytes() const;
 
  private:
-  // Candidates (Verlet lists) and the local fluid positions at their build. Offsets are 32-bit:
-  // build() refuses more than 2^32 - 1 candidates on one rank.
+  // Candidates (Verlet lists) and the local fluid positions at their build. A particle's
+  // candidates are coded in cand_code_[cand_offsets_[i], cand_offsets_[i + 1]): each as its
+  // int16 step from the previous candidate (from i for the first), or an escape word and the
+  // 32-bit index when the step does not fit. Storage is sorted by cell (Simulation::
+  // sort_by_cell), so most steps are small: ~2 B per candidate instead of 4 (issue 8's memory
+  // target). Offsets are 32-bit: build() refuses more than 2^32 - 1 words on one rank.
   std::vector<std::uint32_t> cand_offsets_;
-  std::vector<std::uint32_t> cand_index_;
+  std::vector<std::int16_t> cand_code_;
+  std::size_t n_candidates_ = 0, most_ = 0;  ///< candidates in all, and of the fullest list
   std::vector<Vec<D>> x_build_;
   double radius_ = 0.0;
   // The pairs of this step (the arrays hold a little more than offsets_.back(): grown to an

@@ -110,6 +110,38 @@ TEST(NeighbourTest, OrderIndependentOfStorage) {
   }
 }
 
+// The candidates are coded as int16 steps between storage indices, with an escape for longer
+// steps (neighbours.hpp). 70,000 particles in random storage order put most steps beyond
+// +-32767, so both codings are exercised: the candidates and the selected pairs of 300
+// particles equal a brute-force search over all of them, and so does the selection's density.
+TEST(NeighbourTest, LongIndexStepsBetweenCandidatesAreExact) {
+  const double L = 1.0, H = 0.008, skin = 0.002;
+  const int n = 70000;
+  Particles<2> p = random_particles<2>(n, L, 17u);  // storage order random in space
+  for (int i = 0; i < n; ++i) p.m[static_cast<std::size_t>(i)] = 1.0 + 1e-3 * (i % 7);
+  const CellGrid<2> grid(Vec<2>::Zero(), Vec<2>::Constant(L), H + skin, {false, false, false});
+  const SmoothingKernel<2> W(KernelKind::Cubic, H);
+  NeighbourList<2> nl;
+  nl.build(p, grid, H + skin, /*wall_lists=*/true);
+  nl.select(p, W, /*cache_w=*/false, /*cache_g=*/false, /*sum_density=*/true);
+  ASSERT_TRUE(nl.summed_density());
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); i += n / 300) {
+    std::set<std::uint32_t> found, expected;
+    double rho = p.m[i] * W.W(0.0);
+    nl.for_each(i, [&](std::uint32_t j, std::size_t) {
+      found.insert(j);
+      rho += p.m[j] * static_cast<double>(static_cast<PairReal>(W.W((p.x[i] - p.x[j]).norm())));
+    });
+    for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j)
+      if (j != i && (p.x[i] - p.x[j]).norm() < H) expected.insert(static_cast<std::uint32_t>(j));
+    EXPECT_EQ(found, expected) << "particle " << i;
+    EXPECT_NEAR(nl.density(i), rho, 1e-12 * rho) << "particle " << i;
+    pairs += expected.size();
+  }
+  EXPECT_GT(pairs, 300u);  // the test really has neighbours
+}
+
 // Verlet lists: candidates within H + skin built once, particles then moved by up to half the
 // skin each; the pairs selected at the new positions are exactly those within H (brute force),
 // with W and dW/dr / r of the kernel at the new distances, and walls get lists only on request.
