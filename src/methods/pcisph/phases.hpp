@@ -100,7 +100,7 @@ class PcisphPressure : public Phase<D> {
       return;
     }
     const double d = delta(dt);
-    a_nonp_.assign(p.a.begin(), p.a.begin() + static_cast<std::ptrdiff_t>(n));
+    // p.a holds the non-pressure acceleration throughout the loop (only a_pres_ changes).
     a_pres_.assign(n, Vec<D>::Zero());
     for (std::size_t i = 0; i < n; ++i) p.p[i] = 0.0;  // the paper's start (see the header)
 
@@ -110,7 +110,7 @@ class PcisphPressure : public Phase<D> {
            iterations < s_.max_iterations) {
       // 1. Predicted displacement x* - x; boundary particles stay where they are.
       for (std::size_t i = 0; i < n; ++i)
-        p.dr[i] = p.kind[i] == Kind::Fluid ? Vec<D>(dt * (p.v[i] + dt * (a_nonp_[i] + a_pres_[i])))
+        p.dr[i] = p.kind[i] == Kind::Fluid ? Vec<D>(dt * (p.v[i] + dt * (p.a[i] + a_pres_[i])))
                                            : Vec<D>::Zero();
       ctx.refresh_ghosts({Field::Displacement});
 
@@ -133,7 +133,7 @@ class PcisphPressure : public Phase<D> {
     }
 
     for (std::size_t i = 0; i < n; ++i) {
-      if (p.kind[i] == Kind::Fluid) p.a[i] = a_nonp_[i] + a_pres_[i];
+      if (p.kind[i] == Kind::Fluid) p.a[i] += a_pres_[i];
       p.rho[i] = density_at(p, ctx, i, /*predicted=*/false);  // output: rho at x
     }
     ctx.counters.max["pcisph_iterations"] = iterations;
@@ -196,7 +196,7 @@ class PcisphPressure : public Phase<D> {
 
   PcisphSettings s_;
   double grad_sum_;
-  std::vector<Vec<D>> a_nonp_, a_pres_;  // per local particle, scratch kept between steps
+  std::vector<Vec<D>> a_pres_;  // per local particle, scratch kept between steps
 };
 
 }  // namespace hybridsph
