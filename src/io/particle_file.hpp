@@ -1,6 +1,7 @@
 // One HDF5 file of particle groups written collectively (the snapshot writer's machinery):
-// input checked on every rank, rows redistributed to id order, room on the disk checked, the
-// file written under FILE.tmp with parallel HDF5 and renamed into place. Snapshots and
+// input checked on every rank, room on the disk checked, the file written under FILE.tmp with
+// parallel HDF5, one group at a time (its rows redistributed to id order, written, freed), and
+// renamed into place. Snapshots and
 // checkpoints (checkpoint.hpp) share it. Private to src/io/.
 #pragma once
 

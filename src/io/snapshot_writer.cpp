@@ -162,8 +162,12 @@ void write_group(hid_t file, const SnapshotGroup& group, const io::BlockRows& ro
   handle.close("closing " + where);
 }
 
+/// The file, group by group: each group is redistributed to id order, written and its rows
+/// freed before the next (two groups' id-order copies never live at once: the snapshot was the
+/// heap's peak of the 3D dam break, docs/benchmarks.md). A duplicated id throws on every rank
+/// (agreed) before its group is written; the caller removes the file.
 void write_hdf5(MPI_Comm comm, const fs::path& file, const SnapshotInfo& info,
-                const std::vector<SnapshotGroup>& groups, const std::vector<io::BlockRows>& rows) {
+                const std::vector<SnapshotGroup>& groups) {
   const std::string name = file.string();
   Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "creating the file access list of " + name);
   check(H5Pset_fapl_mpio(fapl.get(), comm, MPI_INFO_NULL), "selecting MPI-IO for " + name);
@@ -178,8 +182,11 @@ void write_hdf5(MPI_Comm comm, const fs::path& file, const SnapshotInfo& info,
   io::write_scalar(handle.get(), "dimension", H5T_STD_I32LE, H5T_NATIVE_INT32, &dimension, name);
   for (const auto& attribute : info.attributes)
     io::write_attribute(handle.get(), attribute.name, attribute.value, name);
-  for (std::size_t g = 0; g < groups.size(); ++g)
-    write_group(handle.get(), groups[g], rows[g], dxpl.get(), name);
+  for (const auto& group : groups) {
+    const io::BlockRows rows = io::redistribute(comm, group);
+    io::agree(comm, rows.error);
+    write_group(handle.get(), group, rows, dxpl.get(), name);
+  }
   handle.close("closing " + name);
 }
 
@@ -193,14 +200,7 @@ void write_particle_file(MPI_Comm comm, const std::filesystem::path& dir,
   const bool root = io::comm_rank(comm) == 0;
   check_input(comm, info, groups);
 
-  std::vector<io::BlockRows> rows;
   std::string error;
-  for (const auto& group : groups) {
-    rows.push_back(io::redistribute(comm, group));
-    if (error.empty()) error = rows.back().error;
-  }
-  io::agree(comm, error);
-
   std::error_code ec;
   if (root) fs::create_directories(dir, ec);
   io::broadcast_error(comm,
@@ -227,7 +227,7 @@ void write_particle_file(MPI_Comm comm, const std::filesystem::path& dir,
   }
   io::broadcast_error(comm, error);
   try {
-    write_hdf5(comm, tmp, info, groups, rows);
+    write_hdf5(comm, tmp, info, groups);
   } catch (const std::exception&) {
     if (root) fs::remove(tmp, ec);
     throw;
