@@ -237,7 +237,7 @@ class DfsphSolver {
     const std::size_t n = p.n_local;
     const double dt = ctx.dt;
     v_start_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
-    a_nonp_.assign(p.a.begin(), p.a.begin() + static_cast<std::ptrdiff_t>(n));
+    // p.a keeps the non-pressure acceleration through the solve (only a_pressure_ changes).
     for (std::size_t i = 0; i < n; ++i)
       if (p.kind[i] == Kind::Fluid) p.v[i] += dt * p.a[i];
     ctx.refresh_ghosts({Field::Velocity});
@@ -245,7 +245,7 @@ class DfsphSolver {
     const Result r = solve(ctx, /*density=*/true, dt, warm);
     for (std::size_t i = 0; i < n; ++i) {
       if (p.kind[i] != Kind::Fluid) continue;
-      p.a[i] = a_nonp_[i] + a_pressure_[i];
+      p.a[i] += a_pressure_[i];
       p.v[i] = v_start_[i];  // the stepper's v += dt a does the update
     }
     // The ghosts keep the predicted velocities: nothing reads them before the next halo build.
@@ -321,7 +321,10 @@ class DfsphSolver {
     std::vector<double>& P = density ? p.p : p.p_div;
     const double update = density ? 1.0 / (dt * dt) : 1.0 / dt;
     const double target = density ? s_.density_error : s_.divergence_error;
-    v_base_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
+    // The base velocity: the density solve's is v_start_ + dt a (the predictor: density_phase()
+    // set p.v to it and keeps a and v_start_), the divergence solve's the velocity on entry,
+    // kept in v_start_ (free until density_phase()). base_velocity() gives it.
+    if (!density) v_start_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
 
     // Warm start where the base velocity compresses (SPlisHSPlasH's warmstart*Solve).
     residuals(ctx, density, dt);
@@ -330,7 +333,7 @@ class DfsphSolver {
       P[i] = p.kind[i] == Kind::Fluid && residual_[i] > 0.0 ? warm * P[i] : 0.0;
     wall_geometry(ctx, density);  // the walls' P stays 0 where no fluid is near
     publish_pressure(ctx, P, density);
-    apply_pressure(ctx, P, dt);
+    apply_pressure(ctx, P, dt, density);
     ExactErrorSum error = residuals(ctx, density, dt);
 
     Result r;
@@ -343,7 +346,7 @@ class DfsphSolver {
       for (std::size_t i = 0; i < n; ++i)
         if (p.kind[i] == Kind::Fluid) P[i] += step * alpha_[i] * residual_[i];
       ctx.refresh_ghosts({density ? Field::Pressure : Field::DivPressure});
-      apply_pressure(ctx, P, dt);
+      apply_pressure(ctx, P, dt, density);
       error = residuals(ctx, density, dt);
       ++r.iterations;
     }
@@ -375,18 +378,35 @@ class DfsphSolver {
     walls_.clear();
     wall_den_.clear();
     wall_body_.clear();
+    wall_start_.assign(1, 0);
+    wall_w_.clear();
+    std::vector<double> r2, w, dw;
     for (std::size_t b = 0; b < p.n_local; ++b) {
       if (p.kind[b] == Kind::Fluid) continue;
+      // W_bf of the wall's fluid partners, as the neighbour list would cache it (the same
+      // r^2, SmoothingKernel::values, rounded to PairReal): the list caches no W for DFSPH.
+      r2.clear();
+      nl.for_each(b, [&](std::uint32_t j, std::size_t) {
+        if (p.kind[j] == Kind::Fluid) r2.push_back((p.x[j] - p.x[b]).squaredNorm());
+      });
+      if (r2.empty()) continue;
+      w.resize(r2.size());
+      dw.resize(r2.size());
+      ctx.kernel.values(r2.data(), w.data(), dw.data(), r2.size());
       double body = 0.0, den = 0.0;
-      nl.for_each(b, [&](std::uint32_t j, std::size_t k) {
+      std::size_t f = 0;
+      nl.for_each(b, [&](std::uint32_t j, std::size_t) {
         if (p.kind[j] != Kind::Fluid) return;
-        body += g.dot(p.x[b] - p.x[j]) * nl.w(k);
-        den += nl.w(k);
+        const double wbf = static_cast<double>(static_cast<PairReal>(w[f++]));
+        body += g.dot(p.x[b] - p.x[j]) * wbf;
+        den += wbf;
       });
       if (den > 0.0) {
         walls_.push_back(static_cast<std::uint32_t>(b));
         wall_den_.push_back(den);
         wall_body_.push_back(body);
+        for (const double v : w) wall_w_.push_back(static_cast<PairReal>(v));
+        wall_start_.push_back(wall_w_.size());
       }
     }
   }
@@ -396,16 +416,17 @@ class DfsphSolver {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       const std::uint32_t b = walls_[w];
       double num = 0.0;
-      nl.for_each(b, [&](std::uint32_t j, std::size_t k) {
-        if (p.kind[j] == Kind::Fluid) num += P[j] * nl.w(k);
+      const PairReal* wbf = wall_w_.data() + wall_start_[w];
+      nl.for_each(b, [&](std::uint32_t j, std::size_t) {
+        if (p.kind[j] == Kind::Fluid) num += P[j] * static_cast<double>(*wbf++);
       });
       P[b] = std::max(0.0, (num + wall_body_[w]) / wall_den_[w]);
     }
   }
 
-  /// a_pressure_i = a_i(P) and v_i = v_base_i + dt a_pressure_i for the local fluid; the
-  /// ghosts' velocities refreshed.
-  void apply_pressure(StepContext<D>& ctx, const std::vector<double>& P, double dt) {
+  /// a_pressure_i = a_i(P) and v_i = v_base,i + dt a_pressure_i (the base: see solve()) for the
+  /// local fluid; the ghosts' velocities refreshed.
+  void apply_pressure(StepContext<D>& ctx, const std::vector<double>& P, double dt, bool density) {
     auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double inv_rho0 = 1.0 / s_.rho0;
@@ -417,7 +438,9 @@ class DfsphSolver {
         acc -= (p.m[j] * inv_rho0 * (P[i] + P[j]) * nl.g(k)) * Vec<D>(p.x[i] - p.x[j]);
       });
       a_pressure_[i] = acc;
-      p.v[i] = v_base_[i] + dt * acc;
+      // The base velocity (see solve()), bitwise the p.v the predictor wrote.
+      const Vec<D> base = density ? Vec<D>(v_start_[i] + dt * p.a[i]) : v_start_[i];
+      p.v[i] = base + dt * acc;
     }
     ctx.refresh_ghosts({Field::Velocity});
   }
@@ -459,7 +482,9 @@ class DfsphSolver {
   std::vector<double> alpha_, residual_;
   std::vector<std::uint32_t> walls_;          ///< local walls with fluid partners
   std::vector<double> wall_den_, wall_body_;  ///< their sum_f W_bf, g . sum_f x_bf W_bf
-  std::vector<Vec<D>> v_base_, v_start_, a_nonp_, a_pressure_;
+  std::vector<std::size_t> wall_start_;       ///< walls_[w]'s W_bf: wall_w_[wall_start_[w]..]
+  std::vector<PairReal> wall_w_;              ///< W_bf per fluid partner, in list order
+  std::vector<Vec<D>> v_start_, a_pressure_;
 };
 
 /// First phase of a DFSPH step: density, factors, divergence-free solve (corrects v).
@@ -469,6 +494,10 @@ class DfsphDivergencePhase : public Phase<D> {
   explicit DfsphDivergencePhase(std::shared_ptr<DfsphSolver<D>> solver)
       : solver_(std::move(solver)) {}
   std::string name() const override { return "dfsph-divergence"; }
+  /// W only in the summation density (summed by the list) and the walls' W_bf (computed per
+  /// solve by wall_geometry()): no W per pair.
+  bool cached_w() const override { return false; }
+  bool summed_density() const override { return true; }
   /// The walls' pressure sums over their fluid partners only (wall_pressure()).
   bool wall_fluid_partners_only() const override { return true; }
   /// Positions fresh, before any force: it corrects the velocities the forces then see.
@@ -497,6 +526,10 @@ class DfsphDensityPhase : public Phase<D> {
  public:
   explicit DfsphDensityPhase(std::shared_ptr<DfsphSolver<D>> solver) : solver_(std::move(solver)) {}
   std::string name() const override { return "dfsph-density"; }
+  /// W only in the summation density (summed by the list) and the walls' W_bf (computed per
+  /// solve by wall_geometry()): no W per pair.
+  bool cached_w() const override { return false; }
+  bool summed_density() const override { return true; }
   bool wall_fluid_partners_only() const override { return true; }
   /// Every non-pressure force of the step known (v* = v + dt a_nonp).
   Hook hook() const override { return Hook::PressureSolve; }
