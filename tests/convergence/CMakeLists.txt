@@ -36,6 +36,10 @@ endforeach()
 # With the defaults of 2026-12-17 (omega 0.8, wall force with its step limit), 2 ranks:
 # 0.0378 -> 0.0888 -> 0.0742 (omega 0.8 without the force: 0.0292 -> 0.0625; omega 0.5 with
 # it: 0.0251 -> 0.0838, first two resolutions only).
+# Not a known failure but failing (slow label, not in CI), measured 2026-12-17 on main, 2 ranks,
+# load 6-10: PCISPH's full mode 0.0694 at dx 0.025 -> 0.1082 at dx 0.01667 (rises), and the dx
+# 0.0125 run did not finish inside the test's timeout (exit -9 after 2125 s). Left failing:
+# the wall force (issue 10) is the suspect, as for DFSPH; not investigated.
 set_tests_properties(convergence_hydrostatic_dfsph PROPERTIES WILL_FAIL TRUE
                      LABELS "convergence;known_failure")
 # Taylor-Green vortex (WCSPH): the amplitude error against U exp(-8 pi^2 nu t / L^2) falls at every

@@ -136,12 +136,12 @@ class IncompressibilityClamp : public Phase<D> {
     auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double xi = model_.xi;
-    dx_.assign(p.n_local, Vec<D>::Zero());
-    dv_.assign(p.n_local, Vec<D>::Zero());
+    jumps_.clear();
     double pairs = 0.0, particles = 0.0, jump_heat = 0.0, stop_heat = 0.0, max_compression = 0.0;
     for (std::size_t i = 0; i < p.n_local; ++i) {
       p.clamped[i] = 0.0;
       if (p.kind[i] != Kind::Fluid) continue;
+      Vec<D> dxi = Vec<D>::Zero(), dvi = Vec<D>::Zero();
       nl.for_each(i, [&](std::uint32_t j, std::size_t) {
         const Vec<D> rij = p.x[i] - p.x[j];
         const double R = rij.norm();
@@ -154,12 +154,12 @@ class IncompressibilityClamp : public Phase<D> {
         const double mu = wall ? p.m[i] : p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
         const double heat_share = wall ? 1.0 : 0.5;
         const Vec<D> e = rij / R;  // from j to i
-        dx_[i] += (share * (xi - R)) * e;
+        dxi += (share * (xi - R)) * e;
         const Vec<D> vij = wall ? p.v[i] : Vec<D>(p.v[i] - p.v[j]);
         const double vn = vij.dot(e);  // < 0: approaching
         double dq_stop = 0.0;
         if (vn < 0.0) {
-          dv_[i] -= (share * vn) * e;
+          dvi -= (share * vn) * e;
           dq_stop = heat_share * 0.5 * mu * vn * vn;
         }
         p.u[i] += dq_stop / p.m[i];
@@ -167,20 +167,23 @@ class IncompressibilityClamp : public Phase<D> {
         stop_heat += dq_stop;
         pairs += wall ? 1.0 : 0.5;
       });
-      if (p.clamped[i] > 0) particles += 1.0;
+      if (p.clamped[i] > 0) {
+        particles += 1.0;
+        jumps_.push_back({static_cast<std::uint32_t>(i), dxi, dvi});
+      }
     }
     // The jumps' work: from the pair potential (booked against E_pot, which pass 1 measured
     // before the jumps) and from gravity (E_grav is measured after them).
     double pair_work = 0.0;
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.clamped[i] == 0.0) continue;
-      const double w_pair = p.m[i] * p.a[i].dot(dx_[i]);
-      const double w = w_pair + p.m[i] * gravity_.dot(dx_[i]);
+    for (const Jump& jump : jumps_) {  // in local order, as clamped
+      const std::uint32_t i = jump.i;
+      const double w_pair = p.m[i] * p.a[i].dot(jump.dx);
+      const double w = w_pair + p.m[i] * gravity_.dot(jump.dx);
       p.u[i] += w / p.m[i];
       pair_work += w_pair;
       jump_heat += w;
-      p.x[i] += dx_[i];
-      p.v[i] += dv_[i];
+      p.x[i] += jump.dx;
+      p.v[i] += jump.dv;
     }
     pair_work_ = pair_work;
     ctx.counters.sum["clamp_pairs"] = pairs;
@@ -199,7 +202,12 @@ class IncompressibilityClamp : public Phase<D> {
   const HybridModel& model_;
   double n_fluid_;
   Vec<D> gravity_;
-  std::vector<Vec<D>> dx_, dv_;
+  /// The clamped particles' jumps and stopped velocities, only theirs (not one per particle).
+  struct Jump {
+    std::uint32_t i;
+    Vec<D> dx, dv;
+  };
+  std::vector<Jump> jumps_;
   double pair_work_ = 0.0;
 };
 
