@@ -4,6 +4,7 @@
     scripts/bench.py [END_TIME] [--methods wcsph,pcisph,dfsph,hybrid] [--ranks 1,2]
                                 [--before-rev REV | --before BINARY] [--skins 0,0.1,0.2,0.3]
                                 [--no-splishsplash] [--skin S] [--quick] [--write]
+                                [--repeat N] [--set KEY=VALUE ...]
 
 The page's tables and plot are remade by one command (the lead's full run, ~1 h on a quiet
 2-core machine):
@@ -28,6 +29,13 @@ rebuilds the lists every step) for the skin table. 2-rank runs set OpenMPI's
 mpi_yield_when_idle (the cores are shared: a rank busy-polling for its peer would take the
 time slice the peer needs).
 
+--repeat N runs each method's rank counts N times, interleaved (1, 2, 1, 2, ...: a slow spell
+of the shared host hits both counts alike), and takes the run with the minimum wall time of
+each count for the tables and the strong-scaling figure (other sessions' load only adds time:
+the minimum is the robust estimate of the run's own cost); a table of the repeats gives every
+run's wall time, min / median, and the efficiency from the minima and from the medians. --set
+KEY=VALUE (repeatable) is passed to every hybridsph run (e.g. --set method.density_error=0.001).
+
 Per solver: wall and CPU seconds per simulated second per core, fluid particle-steps per
 second, steps and mean dt, average and max density error (compression (rho - rho0)/rho0,
 clipped at 0, of the fluid, averaged over the particles and over the samples every 0.01 s;
@@ -49,6 +57,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+from statistics import median
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BINARY = os.path.join(ROOT, "build", "release", "hybridsph")
@@ -204,8 +213,8 @@ def hybridsph_densities(out):
     return samples[1:]  # the initial snapshot is not a sample of the flow
 
 
-def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None):
-    out = os.path.join(tmp, f"{label or 'hybridsph'}_{method}_np{ranks}")
+def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None, overrides=(), rep=0):
+    out = os.path.join(tmp, f"{label or 'hybridsph'}_{method}_np{ranks}" + (f"_r{rep}" if rep else ""))
     os.makedirs(out, exist_ok=True)
     cores = "0" if ranks == 1 else "0,1"
     env = dict(env, OMPI_MCA_mpi_yield_when_idle="1") if ranks > 1 else env
@@ -216,6 +225,8 @@ def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None):
         cmd += ["--set", "method.reading=eos"]  # the liquid reading (the default, said explicitly)
     if skin is not None:
         cmd += ["--skin", str(skin)]
+    for o in overrides:
+        cmd += ["--set", o]
     rss, cpu = timed(cmd, out, env)
     s = json.load(open(os.path.join(out, "summary.json")))
     name = "hybrid (eos)" if method == "hybrid" and label != "before" else method
@@ -368,8 +379,12 @@ def ratio_table(results):
     one = {r["solver"]: r for r in results if r["ranks"] == 1}
     for r in results:
         if r["ranks"] == 2 and r["solver"] in one:
-            eff = one[r["solver"]]["wall"] / (2 * r["wall"])
-            rows.append(f"| strong scaling 1 -> 2 ranks, {r['solver']} | {100 * eff:.0f} % | | | >= 90 % |")
+            eff = one[r["solver"]]["wall"] / (2 * r["wall"])  # the fastest runs (--repeat)
+            spread = ""
+            if len(r.get("repeats", [])) > 1:
+                med = median(one[r["solver"]]["repeats"]) / (2 * median(r["repeats"]))
+                spread = f" (fastest of {len(r['repeats'])} each; medians: {100 * med:.0f} %)"
+            rows.append(f"| strong scaling 1 -> 2 ranks, {r['solver']} | {100 * eff:.0f} %{spread} | | | >= 90 % |")
     ref = sd or sw  # memory against SPlisHSPlasH's DFSPH (its liquid solver), else its WCSPH
     for r in results:
         if r["fig"]["mem"] is not None and r["solver"].startswith("hybridsph"):
@@ -378,6 +393,27 @@ def ratio_table(results):
                         + (f"{ref['fig']['mem']:.0f} B ({ref['fig']['mem_net']:.0f} B), {ref['solver']}"
                            f" | {r['fig']['mem'] / ref['fig']['mem']:.2f}" if ref else " | ")
                         + " | <= 400 B at >= 1e5 particles |")
+    return "\n".join(rows)
+
+
+def repeat_table(results):
+    """Every run of --repeat: wall seconds in the order run, min / median, and the 1 -> N rank
+    efficiency from the minima and from the medians."""
+    rows = ["| solver | ranks | wall [s] of each run, in order | min [s] | median [s] | min / median | "
+            "efficiency from the minima | from the medians |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    one = {r["solver"]: r for r in results if r["ranks"] == 1 and "repeats" in r}
+    for r in results:
+        if "repeats" not in r:
+            continue
+        w = r["repeats"]
+        eff = eff_med = ""
+        base = one.get(r["solver"])
+        if base and r["ranks"] > 1:
+            eff = f"{100 * min(base['repeats']) / (r['ranks'] * min(w)):.0f} %"
+            eff_med = f"{100 * median(base['repeats']) / (r['ranks'] * median(w)):.0f} %"
+        rows.append(f"| {r['solver']} | {r['ranks']} | {', '.join(f'{x:.2f}' for x in w)} | {min(w):.2f} | "
+                    f"{median(w):.2f} | {min(w) / median(w):.3f} | {eff} | {eff_med} |")
     return "\n".join(rows)
 
 
@@ -442,11 +478,17 @@ def main():
     ap.add_argument("--skin", type=float, help="--skin of this build's runs (default: its own)")
     ap.add_argument("--no-splishsplash", action="store_true")
     ap.add_argument("--write", action="store_true", help="update docs/benchmarks.md and the plot")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs of each hybridsph method and rank count, interleaved; the fastest counts")
+    ap.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
+                    help="passed to every hybridsph run (repeatable)")
     args = ap.parse_args()
     if args.end is None:
         args.end = 0.005 if args.quick else 0.02
     if args.ranks is None:
         args.ranks = "1" if args.quick else "1,2"
+    if args.repeat < 1:
+        sys.exit("--repeat must be at least 1")
     if os.path.realpath(sys.executable) != os.path.realpath(VPY):
         have_sph = ensure_venv(not args.no_splishsplash)
         os.execv(VPY, [VPY, os.path.abspath(__file__)] + sys.argv[1:]
@@ -458,22 +500,32 @@ def main():
     tmp = tempfile.mkdtemp(prefix="hybridsph_bench_")
     load_before = os.getloadavg()
     results = []
+    rank_counts = list(dict.fromkeys(int(r) for r in args.ranks.split(",")))
     for method in args.methods.split(","):
-        for ranks in [int(r) for r in args.ranks.split(",")]:
-            print(f"hybridsph {method} on {ranks} rank(s) ...", flush=True)
-            results.append(run_hybridsph(BINARY, method, ranks, args.end, args.skin, tmp, env))
+        runs = {n: [] for n in rank_counts}
+        for rep in range(args.repeat):  # interleaved: 1, 2, 1, 2, ...
+            for ranks in rank_counts:
+                print(f"hybridsph {method} on {ranks} rank(s)"
+                      + (f", run {rep + 1} of {args.repeat}" if args.repeat > 1 else "") + " ...", flush=True)
+                runs[ranks].append(run_hybridsph(BINARY, method, ranks, args.end, args.skin, tmp, env,
+                                                 overrides=args.overrides, rep=rep))
+        for ranks in rank_counts:  # the fastest run of each count stands for it
+            best = min(runs[ranks], key=lambda r: r["wall"])
+            best["repeats"] = [r["wall"] for r in runs[ranks]]
+            results.append(best)
     before = None
     if args.before_rev:
         print(f"building {args.before_rev} ...", flush=True)
         args.before = build_revision(args.before_rev)
     if args.before:
         print("hybridsph wcsph (before) on 1 rank ...", flush=True)
-        before = run_hybridsph(args.before, "wcsph", 1, args.end, None, tmp, env, label="before")
+        before = run_hybridsph(args.before, "wcsph", 1, args.end, None, tmp, env, label="before",
+                               overrides=args.overrides)
     skins = []
     for skin in (args.skins.split(",") if args.skins else []):
         print(f"hybridsph wcsph, skin {skin} ...", flush=True)
         skins.append((skin, run_hybridsph(BINARY, "wcsph", 1, args.end, float(skin), tmp, env,
-                                          label=f"skin{skin}")))
+                                          label=f"skin{skin}", overrides=args.overrides)))
     sph_base = None
     if not args.no_splishsplash:
         sph_base = splishsplash_baseline_rss()
@@ -509,6 +561,12 @@ def main():
             memory_table(results), "",
             "### Ratios and targets", "",
             ratio_table(results), "", f"![density error against cost]({os.path.basename(PLOT)})", ""]
+    if args.repeat > 1:
+        text += [f"### Repeats (--repeat {args.repeat})", "",
+                 f"Each hybridsph method ran {args.repeat} times on each rank count, interleaved "
+                 "(1, 2, 1, 2, ...); the rows above are the fastest run of each (other sessions' "
+                 "load only adds time), and so is the strong-scaling figure.", "",
+                 repeat_table(results), ""]
     if skins:
         text += ["### Verlet skin (WCSPH, 1 rank)", "",
                  "Candidates within (1 + skin) H, rebuilt when a particle has moved more than "

@@ -4,11 +4,15 @@ particle-steps per second, speed-up, communication share, load imbalance and whe
 positions are bitwise identical to the 1-rank run, as a markdown table.
 
     scripts/bench_ranks.py [CASE] [--ranks 1,2] [--set key=value ...] [--pin]
-                           [--binary PATH] [--profile] [--phases]
+                           [--binary PATH] [--profile] [--phases] [--repeat N]
 
 Timings come from each run's summary.json: run on a quiet machine and compare the ratios of
 one invocation (more ranks than cores oversubscribe and measure nothing useful). A rank count
 may repeat (--ranks 1,2,1,2) to see the spread; speed-up and efficiency are against the first run.
+--repeat N runs the whole --ranks list N times, interleaved (1, 2, 1, 2, ...), and adds a table
+per rank count: every run's wall time, min / median, and the efficiency against the first rank
+count from the minima (the robust estimate on a shared host: other load only adds time) and
+from the medians; with --profile also the busy CPU max/mean, min and median over the runs.
 
 --pin runs as scripts/bench.py does: 1 rank on core 0, N ranks on cores 0..N-1 (taskset), with
 OpenMPI's mpi_yield_when_idle for N > 1.
@@ -31,6 +35,7 @@ import os
 import subprocess
 import sys
 import tempfile
+from statistics import median
 
 import h5py
 import numpy as np
@@ -68,6 +73,7 @@ def main():
     ap.add_argument("--pin", action="store_true", help="taskset to cores 0..N-1, mpi_yield_when_idle")
     ap.add_argument("--profile", action="store_true", help="count MPI calls (scripts/mpi_profile.c)")
     ap.add_argument("--phases", action="store_true", help="per-section CPU seconds, max and mean")
+    ap.add_argument("--repeat", type=int, default=1, help="runs of the --ranks list, interleaved")
     args = ap.parse_args()
     if not os.path.exists(args.binary):
         sys.exit("no release build: run scripts/build.sh first")
@@ -76,7 +82,9 @@ def main():
     tmp = tempfile.mkdtemp(prefix="hybridsph_ranks_")
     rows, counts, phases = [], [], []
     base_wall = base_x = base_cpu = base_busy = None
-    for run, n in enumerate(int(r) for r in args.ranks.split(",")):
+    order = [int(r) for r in args.ranks.split(",")] * max(args.repeat, 1)
+    walls, busy_balance = {}, {}  # per rank count, over the runs
+    for run, n in enumerate(order):
         out = os.path.join(tmp, f"run{run}_np{n}")
         cmd = ["mpirun", "--oversubscribe", "-np", str(n)]
         run_env = dict(env)
@@ -94,6 +102,7 @@ def main():
         s = json.load(open(os.path.join(out, "summary.json")))
         x = h5py.File(sorted(glob.glob(os.path.join(out, "snapshot_*.h5")))[-1], "r")["fluid/position"][:]
         cmax, cmean, names = compute_cpu(s)
+        walls.setdefault(n, []).append(s["wall_seconds"])
         if base_wall is None:
             base_wall, base_x, base_cpu = s["wall_seconds"], x, cmean * n
         rows.append(f"| {n} | {s['particles']['fluid'] + s['particles']['wall']} | {s['steps']} | "
@@ -116,6 +125,7 @@ def main():
                                                     "Barrier", "Reduce", "Allgather")) for r in ranks)
             p2p = max(r["Isend"]["calls"] for r in ranks)
             busy = [r["busy_cpu"] for r in ranks]
+            busy_balance.setdefault(n, []).append(max(busy) / (sum(busy) / len(busy)))
             if base_busy is None:
                 base_busy = sum(busy)
             mpi = (f" | {coll / steps:.2f} | {p2p / steps:.2f} | {sum(busy):.2f} | {sum(busy) / base_busy:.3f} | "
@@ -132,7 +142,8 @@ def main():
                               f"{v.get('cpu_mean', float('nan')):.3f} | {v['max']:.3f} |")
     print(f"`scripts/bench_ranks.py {os.path.relpath(args.case, ROOT)} --ranks {args.ranks}"
           + "".join(f" --set {o}" for o in args.overrides) + (" --pin" if args.pin else "")
-          + (" --profile" if args.profile else "") + "`\n")
+          + (" --profile" if args.profile else "") + (f" --repeat {args.repeat}" if args.repeat > 1 else "")
+          + "`\n")
     print("| ranks | particles | steps | wall [s] | particle-steps/s | speed-up | efficiency | communication | "
           "load imbalance | bitwise = 1 rank |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -146,6 +157,22 @@ def main():
     print("\n".join(counts))
     if phases:
         print("\n".join(phases))
+    if args.repeat > 1:
+        first = order[0]
+        print(f"\nRepeats ({args.repeat} runs of each rank count, interleaved; efficiency against "
+              f"{first} rank(s)):\n")
+        print("| ranks | wall [s] of each run, in order | min [s] | median [s] | min / median | "
+              "efficiency from the minima | from the medians"
+              + (" | busy CPU max/mean, each run | min | median" if busy_balance else "") + " |")
+        print("| --- " * (7 + (3 if busy_balance else 0)) + "|")
+        for n, w in walls.items():
+            eff = lambda f: f"{100 * f(walls[first]) * first / (n * f(w)):.0f} %"
+            row = (f"| {n} | {', '.join(f'{x:.2f}' for x in w)} | {min(w):.2f} | {median(w):.2f} | "
+                   f"{min(w) / median(w):.3f} | {eff(min)} | {eff(median)}")
+            if busy_balance:
+                b = busy_balance[n]
+                row += f" | {', '.join(f'{x:.3f}' for x in b)} | {min(b):.3f} | {median(b):.3f}"
+            print(row + " |")
 
 
 if __name__ == "__main__":
