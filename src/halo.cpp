@@ -219,58 +219,101 @@ void Halo<D>::build(Particles<D>& particles, FieldSet fields) {
   particles.resize(particles.n_local + recv.size() / record);
   for (const double* in = recv.data(); in < recv.data() + recv.size(); ++i)
     in = particles.unpack(i, fields, in);
+  // The fluid records, for the fields refresh() sends to fluid ghosts only (kWallConstant).
+  send_fluid_.clear();
+  send_fluid_begin_.assign(static_cast<std::size_t>(nranks_) + 1, 0);
+  for (int r = 0; r < nranks_; ++r) {
+    for (std::size_t k = send_begin_[r]; k < send_begin_[r + 1]; ++k)
+      if (particles.kind[send_index_[k]] == Kind::Fluid) send_fluid_.push_back(k);
+    send_fluid_begin_[r + 1] = send_fluid_.size();
+  }
+  recv_fluid_.clear();
+  recv_fluid_begin_.assign(static_cast<std::size_t>(nranks_) + 1, 0);
+  std::size_t first = particles.n_local;  // the first ghost from rank r
+  for (int r = 0; r < nranks_; ++r) {
+    const std::size_t end = first + static_cast<std::size_t>(recv_records_[r]);
+    for (std::size_t g = first; g < end; ++g)
+      if (particles.kind[g] == Kind::Fluid) recv_fluid_.push_back(g);
+    recv_fluid_begin_[r + 1] = recv_fluid_.size();
+    first = end;
+  }
   stats_.seconds += now() - t0;
 }
 
 // The message to rank r holds, field after field (FieldSet order), that field's values of the
-// records of the last build to r, in the build's order; the ghosts from rank r sit in the
-// build's order too, after those of the ranks before r. A ghost's mass, id and kind do not
-// change between builds, so they do not travel (they were 3 of the 5 doubles of a density and
-// pressure refresh, 3 of the 4 of a DFSPH pressure refresh: docs/scaling.md).
+// records of the last build to r, in the build's order (a kWallConstant field: of its fluid
+// records only); the ghosts from rank r sit in the build's order too, after those of the ranks
+// before r, and both sides know which records are fluid from the build. A ghost's mass, id and
+// kind do not change between builds, so they do not travel (they were 3 of the 5 doubles of a
+// density and pressure refresh, 3 of the 4 of a DFSPH pressure refresh: docs/scaling.md), nor
+// do a wall ghost's position and velocity.
 template <int D>
 void Halo<D>::refresh(Particles<D>& particles, FieldSet fields) {
   if (fields.empty()) return;
   const double t0 = now();
-  std::size_t width = 0;  // doubles per record
-  fields.for_each([&](Field f) { width += is_vector_field(f) ? D : 1; });
+  const FieldSet fluid_only = fields & kWallConstant, all = fields.without(kWallConstant);
+  std::size_t width_all = 0, width_fluid = 0;  // doubles per record, per fluid record
+  all.for_each([&](Field f) { width_all += is_vector_field(f) ? D : 1; });
+  fluid_only.for_each([&](Field f) { width_fluid += is_vector_field(f) ? D : 1; });
   std::vector<std::vector<double>> send(static_cast<std::size_t>(nranks_));
   for (int r = 0; r < nranks_; ++r) {
     const std::size_t begin = send_begin_[r], end = send_begin_[r + 1];
-    if (begin == end) continue;
+    const std::size_t fbegin = send_fluid_begin_[r], fend = send_fluid_begin_[r + 1];
+    const std::size_t size = (end - begin) * width_all + (fend - fbegin) * width_fluid;
+    if (size == 0) continue;
     std::vector<double>& out = send[r];
-    out.resize((end - begin) * width);
+    out.resize(size);
     double* o = out.data();
+    // The records a field travels for: every record of the build to r, or its fluid ones.
+    auto records = [&](Field f, auto&& fn) {
+      if (fluid_only.has(f))
+        for (std::size_t q = fbegin; q < fend; ++q) fn(send_fluid_[q]);
+      else
+        for (std::size_t k = begin; k < end; ++k) fn(k);
+    };
     fields.for_each([&](Field f) {
       if (f == Field::Position) {
-        for (std::size_t k = begin; k < end; ++k) {
+        records(f, [&](std::size_t k) {
           const Vec<D> value = particles.x[send_index_[k]] + shifts_[send_shift_[k]];
           for (int c = 0; c < D; ++c) *o++ = value[c];
-        }
+        });
       } else if (is_vector_field(f)) {
         const std::vector<Vec<D>>& values = particles.vec(f);
-        for (std::size_t k = begin; k < end; ++k)
+        records(f, [&](std::size_t k) {
           for (int c = 0; c < D; ++c) *o++ = values[send_index_[k]][c];
+        });
       } else {
         const std::vector<double>& values = particles.scalar(f);
-        for (std::size_t k = begin; k < end; ++k) *o++ = values[send_index_[k]];
+        records(f, [&](std::size_t k) { *o++ = values[send_index_[k]]; });
       }
     });
   }
   std::vector<int> counts(static_cast<std::size_t>(nranks_), 0);
-  for (int r = 0; r < nranks_; ++r) counts[r] = recv_records_[r] * static_cast<int>(width);
+  for (int r = 0; r < nranks_; ++r)
+    counts[r] = static_cast<int>(static_cast<std::size_t>(recv_records_[r]) * width_all +
+                                 (recv_fluid_begin_[r + 1] - recv_fluid_begin_[r]) * width_fluid);
   const std::vector<double> recv = exchange_neighbours(send, counts, true);
   const double* in = recv.data();
   std::size_t first = particles.n_local;  // the first ghost from rank r
   for (int r = 0; r < nranks_; ++r) {
     const auto n = static_cast<std::size_t>(recv_records_[r]);
+    // The ghosts a field arrives for: every ghost from r, or its fluid ones.
+    auto ghosts = [&](Field f, auto&& fn) {
+      if (fluid_only.has(f))
+        for (std::size_t q = recv_fluid_begin_[r]; q < recv_fluid_begin_[r + 1]; ++q)
+          fn(recv_fluid_[q]);
+      else
+        for (std::size_t g = first; g < first + n; ++g) fn(g);
+    };
     fields.for_each([&](Field f) {
       if (is_vector_field(f)) {
         std::vector<Vec<D>>& values = particles.vec(f);
-        for (std::size_t q = 0; q < n; ++q)
-          for (int c = 0; c < D; ++c) values[first + q][c] = *in++;
+        ghosts(f, [&](std::size_t g) {
+          for (int c = 0; c < D; ++c) values[g][c] = *in++;
+        });
       } else {
         std::vector<double>& values = particles.scalar(f);
-        for (std::size_t q = 0; q < n; ++q) values[first + q] = *in++;
+        ghosts(f, [&](std::size_t g) { values[g] = *in++; });
       }
     });
     first += n;

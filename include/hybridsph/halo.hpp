@@ -38,8 +38,15 @@ class Halo {
   void build(Particles<D>& particles, FieldSet fields);
 
   /// Sends fresh values of `fields` to the ghosts made by the last build(). Collective. Only
-  /// the fields travel (a ghost's mass, id and kind are those of its build), field by field.
+  /// the fields travel (a ghost's mass, id and kind are those of its build), field by field;
+  /// position and velocity only for fluid ghosts (kWallConstant).
   void refresh(Particles<D>& particles, FieldSet fields);
+
+  /// Fields a build() sends whose values on walls never change: no wall particle moves (the
+  /// stepper integrates the fluid only, no phase writes a wall's x or v), so a wall ghost keeps
+  /// the position (image offset included) and velocity of its build and refresh() sends these
+  /// for fluid ghosts only (the 3D dam break's ghosts are ~22 % walls: docs/scaling.md).
+  static constexpr FieldSet kWallConstant{Field::Position, Field::Velocity};
 
   const CommStats& stats() const { return stats_; }
   std::size_t ghosts_sent() const { return send_index_.size(); }
@@ -76,6 +83,11 @@ class Halo {
   /// the ranks this one sends ghosts to are those it receives ghosts from), ascending.
   std::vector<int> neighbour_ranks_;
   std::vector<int> recv_records_;  ///< ghost records received from each rank at the last build
+  /// The fluid records among them (kWallConstant fields travel for these only), on both sides in
+  /// the build's order: sent records (indices into send_index_), grouped by destination as
+  /// [send_fluid_begin_[r], send_fluid_begin_[r + 1]); received ghosts (particle indices),
+  /// grouped by source as [recv_fluid_begin_[r], recv_fluid_begin_[r + 1]).
+  std::vector<std::size_t> send_fluid_, send_fluid_begin_, recv_fluid_, recv_fluid_begin_;
   CommStats stats_;
 };
 
