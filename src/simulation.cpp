@@ -252,6 +252,7 @@ class Simulation {
       particle_fields_ |= phase->fields() | phase->reads();
     }
     particle_fields_ |= FieldSet{Field::Acceleration};
+    step_fields_ = step_start_fields();
     // The neighbour count exists only when the output asks for it.
     const auto& out = c.output.fields;
     if (std::find(out.begin(), out.end(), "neighbours") != out.end())
@@ -1008,6 +1009,23 @@ class Simulation {
     return {m[0], m[1], m[2], -m[3]};
   }
 
+  /// What the refresh at the start of a step without a rebuild sends: positions and
+  /// velocities (the pair selection and every phase read them), and each field some phase
+  /// reads on ghosts (Phase::reads()) before an earlier phase of the step has refreshed it
+  /// (Phase::refresh_after()), in the order the phases run. A field refreshed before any
+  /// phase reads it would travel twice, the first copy unread: WCSPH's density and pressure
+  /// (recomputed and refreshed by its first phase), a quarter of that refresh's volume.
+  FieldSet step_start_fields() const {
+    FieldSet needed{Field::Position, Field::Velocity}, fresh;
+    for (const Hook hook : {Hook::PreForce, Hook::Force, Hook::PressureSolve, Hook::PostIntegrate})
+      for (const auto& phase : phases_) {
+        if (phase->hook() != hook) continue;
+        needed |= phase->reads().without(fresh);
+        fresh |= phase->refresh_after();
+      }
+    return needed;
+  }
+
   /// Timer sections: migrate, halo, neighbours (candidate search), neighbour-select.
   void prepare_neighbours(std::int64_t step, double moved, std::array<std::size_t, 4> timer) {
     const auto [t_migrate, t_halo, t_neigh, t_select] = timer;
@@ -1066,9 +1084,7 @@ class Simulation {
         after_build();
       });
     } else {
-      timers_.time(t_halo, [&] {
-        halo_->refresh(particles_, ghost_fields_ | FieldSet{Field::Position, Field::Velocity});
-      });
+      timers_.time(t_halo, [&] { halo_->refresh(particles_, step_fields_); });
     }
     timers_.time(t_select, [&] {
       neighbours_.select(particles_, kernel_, cache_w_, cache_g_, sum_density_);
@@ -1438,6 +1454,7 @@ class Simulation {
   SmoothingKernel<D> kernel_;
   PhaseList<D> phases_;
   FieldSet ghost_fields_, particle_fields_;
+  FieldSet step_fields_;  ///< what the refresh at a step's start sends (step_start_fields())
   CellGrid<D> grid_;
   Decomposition decomposition_;
   std::unique_ptr<Halo<D>> halo_;
