@@ -1214,20 +1214,24 @@ class Simulation {
   /// with the locals: no particle joins, leaves or moves in storage between two rebuilds), in
   /// units of a wall pair visit: a fluid pair counts 2 (every phase loops over a fluid
   /// particle's pairs; the walls' own lists are read by one loop, the wall pressure of PCISPH
-  /// and DFSPH), a particle with a list 8 besides (its per-particle work: equation of state,
-  /// integration, diagnostics), a wall without a list 1 (cells, halo, the loops that skip it).
-  /// Measured on the 3D dam break (docs/scaling.md, "3D dam break, 1 -> 2 ranks"): the kind
-  /// weights (fluid 8, wall 4 or 1) put 10-40 % more work on one of two slabs; these leave
-  /// the ranks' compute CPU within a few per cent. Falls back to work_of() without lists.
+  /// and DFSPH), a fluid particle 8 besides (its per-particle work: equation of state,
+  /// integration, diagnostics), a wall 1 (cells, halo, the loops that skip it) plus its pairs
+  /// if it has a list. Calibrated on the 3D dam break's 2-rank runs against each rank's busy
+  /// CPU (docs/scaling.md, "3D dam break, 1 -> 2 ranks"): a listed wall counted 8 like a
+  /// fluid particle left PCISPH 1.08-1.10 and DFSPH 1.04-1.06 busy max/mean, the wall-heavy
+  /// slab short of fluid (most walls have no fluid partner and cost next to nothing); 1 brings
+  /// both to 1.00-1.03 (a wall pair of 2 was no better). Falls back to work_of() without lists.
   std::vector<int> measured_work() const {
     const std::size_t n = particles_.n_local;
     if (neighbours_.size() != n) return work_of(particles_.kind, n);
     std::vector<int> work(n);
+    const bool wall_lists = wall_lists_ != WallLists::None;
     for (std::size_t i = 0; i < n; ++i) {
-      const bool fluid = particles_.kind[i] == Kind::Fluid;
-      const bool listed = fluid || wall_lists_ != WallLists::None;
       const auto pairs = static_cast<int>(neighbours_.count(i));
-      work[i] = listed ? kListWork + (fluid ? 2 : 1) * pairs : kWallWork;
+      if (particles_.kind[i] == Kind::Fluid)
+        work[i] = kListWork + 2 * pairs;
+      else
+        work[i] = kWallWork + (wall_lists ? pairs : 0);
     }
     return work;
   }
