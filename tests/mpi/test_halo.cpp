@@ -143,6 +143,47 @@ TEST(HaloTest, MovedParticlesMigrate) {
   }
 }
 
+// A refresh sends positions and velocities to fluid ghosts only (Halo::kWallConstant: walls
+// never move, so a wall ghost keeps those of its build) and every other field to all ghosts,
+// periodic images included. Here the walls' x and v change too, to see that they do not travel.
+TEST(HaloTest, RefreshSendsPositionsAndVelocitiesOfFluidOnly) {
+  std::vector<Vec<2>> all;
+  Particles<2> p = scattered_cloud(1500, 2.0, 13u, all);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (p.id[i] % 3 == 0) p.kind[i] = Kind::Wall;
+  SlabSetup s({true, false, false}, p.x);
+  Halo<2> halo(MPI_COMM_WORLD, s.grid, s.decomposition);
+  halo.migrate(p);
+  halo.build(p, {Field::Density});
+  const std::vector<Vec<2>> y_build(p.x.begin() + static_cast<std::ptrdiff_t>(p.n_local),
+                                    p.x.end());
+  std::size_t walls = 0, fluid = 0;
+  for (std::size_t g = p.n_local; g < p.size(); ++g) (p.kind[g] == Kind::Wall ? walls : fluid) += 1;
+  const double dy = 1e-3;  // along the non-periodic axis: an image's shift leaves y as it is
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    p.x[i][1] += dy;
+    p.v[i] = Vec<2>(-7.0, static_cast<double>(p.id[i]));
+    p.rho[i] = -static_cast<double>(p.id[i]);
+  }
+  halo.refresh(p, {Field::Position, Field::Velocity, Field::Density});
+  for (std::size_t g = p.n_local; g < p.size(); ++g) {
+    const double id = static_cast<double>(p.id[g]);
+    const Vec<2>& before = y_build[g - p.n_local];
+    EXPECT_EQ(p.rho[g], -id);
+    if (p.kind[g] == Kind::Wall) {
+      EXPECT_EQ(p.x[g], before);
+      EXPECT_EQ(p.v[g], Vec<2>(id, -id));
+    } else {
+      EXPECT_EQ(p.x[g][1], before[1] + dy);
+      EXPECT_EQ(p.v[g], Vec<2>(-7.0, id));
+    }
+  }
+  long long counts[2] = {static_cast<long long>(walls), static_cast<long long>(fluid)};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_GT(counts[0], 0);
+  EXPECT_GT(counts[1], 0);
+}
+
 // The slab cut balances particle counts and gives every rank a contiguous range of layers.
 TEST(DecompositionTest, SlabsAreContiguousAndBalanced) {
   std::vector<Vec<2>> all;
