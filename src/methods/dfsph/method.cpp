@@ -17,9 +17,9 @@ class Dfsph : public MethodOf<Dfsph> {
  public:
   const char* name() const override { return "dfsph"; }
   config::Names keys() const override {
-    return {
-        "density_error", "divergence_error", "min_iterations", "max_iterations", "v_ref", "dt_max",
-        "relaxation",    "warm_start",       "wall_force",     "wall_step",      "cfl"};
+    return {"density_error", "divergence_error", "min_iterations", "max_iterations",
+            "v_ref",         "dt_max",           "relaxation",     "warm_start",
+            "wall_force",    "wall_step",        "wall_approach",  "cfl"};
   }
   std::shared_ptr<const MethodParams> read(const config::Map& m) const override {
     auto p = std::make_shared<DfsphParams>();
@@ -42,6 +42,7 @@ class Dfsph : public MethodOf<Dfsph> {
     read_number(m, "warm_start", p->warm_start, config::between(0, false, 1, false));
     read_flag(m, "wall_force", p->wall_force);
     read_number(m, "wall_step", p->wall_step, config::between(0, true, 1, false));
+    read_number(m, "wall_approach", p->wall_approach, config::between(0, false, 1, false));
     read_number(m, "cfl", p->cfl, config::between(0, false, 1, false));
     return p;
   }
@@ -72,8 +73,11 @@ class Dfsph : public MethodOf<Dfsph> {
     s.max_iterations = p.max_iterations;
     s.relaxation = p.relaxation;
     s.warm_start = p.warm_start;
-    if (p.wall_force && c.walls.any()) s.wall_range = c.dx;  // WallRepulsion's r0
+    if (p.wall_force && c.walls.any() && c.walls.repulsion_strength != 0)  // WallRepulsion's r0
+      s.wall_range =
+          (c.walls.repulsion_range > 0 ? c.walls.repulsion_range : kWallRepulsionRange) * c.dx;
     s.wall_step = p.wall_step;
+    s.wall_approach = p.wall_approach;
     s.cfl = p.cfl > 0 ? p.cfl : c.time.cfl;
     s.smoothing = r.smoothing;
     // SPlisHSPlasH skips the divergence solve with fewer than 20 neighbours (3D), 3/4 of the 26

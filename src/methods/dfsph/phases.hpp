@@ -58,11 +58,15 @@
 // that it is one of the non-pressure forces v* includes, and the density phase limits the next
 // step (time_step_limit(); a phase's limit replaces the stepper's CFL estimate, so the CFL
 // estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too, from the step's end velocity):
-//   dt <= wall_step dx / u  for every fluid particle i closing in on a wall particle b at
-//   u = -(v_i . x_ib) / r > 0 with r - dt u < 1.5 dx,
-// so the force's stiff core (r < dx) is crossed in at least 1 / wall_step steps; without it
-// DFSPH's step (no sound speed) let a falling sheet into the core in one step and the explicit
-// update threw it out (thin sheet: diverged at step 8). The limit is saved in checkpoints.
+//   dt <= max(wall_step dx, wall_approach (r - 0.75 dx)) / u  for every fluid particle i
+//   closing in on a wall particle b at u = -(v_i . x_ib) / r > 0 with r - dt u < 1.5 dx,
+// so the force's stiff core (r < dx) is crossed in at least 1 / wall_step steps, and a pair
+// further out closes by at most the fraction wall_approach (0.2) of its distance to the core's
+// 0.75 dx (issue 10's bound); without any limit DFSPH's step (no sound speed) let a falling
+// sheet into the core in one step and the explicit update threw it out (thin sheet: diverged at
+// step 8). wall_approach 0 is the limit of 2026-12-17 (wall_step dx / u alone); 0.3 let the
+// thin sheet's energy rise by 2.8 %, 0.5 diverged (docs/method.md, "DFSPH's step limit"). The
+// limit is saved in checkpoints.
 //
 // Warm start (SPlisHSPlasH's USE_WARMSTART / USE_WARMSTART_V): each solver starts from half of
 // its last step's P, where that particle's residual at the base velocity is positive, else 0;
@@ -101,6 +105,10 @@
 
 namespace hybridsph {
 
+/// The radius of the wall force's core, in its range r0: issue 10's bound (a quarter spacing in
+/// front of the face) is r = 0.75 r0 from the nearest wall particle.
+inline constexpr double kWallCore = 0.75;
+
 struct DfsphSettings {
   double rho0 = 1000.0;
   double density_error = 1e-4;     ///< target average (rho* - rho0) / rho0 (SPlisHSPlasH 0.01 %)
@@ -113,12 +121,13 @@ struct DfsphSettings {
   double warm_start = 0.5;  ///< fraction of the last step's P each solver starts from
   double relaxation = 0.8;  ///< Jacobi relaxation omega (IISPH: 0.5; SPlisHSPlasH's DFSPH: 1)
   /// With the wall force (range wall_range > 0): the next step is at most
-  /// wall_step * wall_range / u for every fluid particle closing in on a wall particle at speed
-  /// u within 1.5 wall_range (after the step), so that the force's stiff core is resolved; then
-  /// the CFL estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too (a phase's limit
-  /// replaces the stepper's).
+  /// max(wall_step, wall_approach (r / wall_range - kWallCore)) wall_range / u for every fluid
+  /// particle closing in on a wall particle at speed u within 1.5 wall_range (after the step),
+  /// so that the force's stiff core is resolved; then the CFL estimate cfl min(h / |v|,
+  /// sqrt(h / |a|)) is taken here too (a phase's limit replaces the stepper's).
   double wall_range = 0.0;
   double wall_step = 0.05;
+  double wall_approach = 0.2;  ///< 0: the pair's step is wall_step r0 / u alone
   double cfl = 0.25;
   double smoothing = 0.0;
 };
@@ -263,12 +272,16 @@ class DfsphSolver {
   };
 
   /// The next step's limit (settings: wall_range): the CFL estimate from the step's end
-  /// velocity v + dt a and its a, and wall_step r0 / u for every fluid particle i and wall
-  /// particle b with closing speed u = -(v_i . x_ib) / r > 0 and r - dt u < 1.5 r0.
+  /// velocity v + dt a and its a, and for every fluid particle i and wall particle b with
+  /// closing speed u = -(v_i . x_ib) / r > 0 and r - dt u < 1.5 r0:
+  ///   dt <= max(wall_step r0, wall_approach (r - 0.75 r0)) / u,
+  /// i.e. the pair closes by at most wall_step r0 per step, or by the fraction wall_approach of
+  /// its distance to the force's core (the 0.75 r0 of issue 10's bound) when that is more.
   double step_limit(const StepContext<D>& ctx, double dt) const {
     const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double r0 = s_.wall_range;
+    const double closing = s_.wall_step * r0, core = kWallCore * r0;
     double vmax = 0.0, amax = 0.0, limit = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < p.n_local; ++i) {
       if (p.kind[i] != Kind::Fluid) continue;
@@ -281,7 +294,8 @@ class DfsphSolver {
         const Vec<D> xib = p.x[i] - p.x[b];
         const double r = xib.norm();
         const double u = r > 0.0 ? -v.dot(xib) / r : 0.0;
-        if (u > 0.0 && r - dt * u < 1.5 * r0) limit = std::min(limit, s_.wall_step * r0 / u);
+        if (u > 0.0 && r - dt * u < 1.5 * r0)
+          limit = std::min(limit, std::max(closing, s_.wall_approach * (r - core)) / u);
       });
     }
     const double h = s_.smoothing;
