@@ -79,7 +79,9 @@ stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fas
 # and method.wall_step; the restart's list rebuild fixed), measured 2026-12-17 on 1 rank (bitwise
 # the 2-rank result): dam break +0.337 dx, drop +0.363, slosh impact +0.356 (energy rise
 # 0.45 %), wall impact +0.352, thin sheet +0.368 dx. Without the force: +0.0003, +0.270,
-# -0.082, +0.232, -0.034 dx.
+# -0.082, +0.232, -0.034 dx. With method.wall_approach 0.2 (the default since 2026-12-17
+# evening, docs/method.md "Walls"): thin sheet +0.387 dx (energy 0.20 %), wall impact +0.365,
+# slosh impact +0.359 (0.50 %), drop +0.363 dx; the dam break passes (2 ranks).
 foreach(test stability_thin_sheet_hybrid_eos_np2)
   set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;known_failure")
 endforeach()
