@@ -41,16 +41,21 @@ std::size_t capacity_bytes(const std::vector<T>& v) {
 // particle), so kEscape is free.
 constexpr std::int16_t kEscape = std::numeric_limits<std::int16_t>::min();
 
+/// Whether candidate j after `prev` is coded as one step word (else: escape and two halves).
+inline bool short_step(std::int64_t prev, std::uint32_t j) {
+  const std::int64_t step = static_cast<std::int64_t>(j) - prev;
+  return step > kEscape && step <= std::numeric_limits<std::int16_t>::max();
+}
+
 /// Code words of candidate j after `prev`.
 inline std::size_t code_words(std::int64_t prev, std::uint32_t j) {
-  const std::int64_t step = static_cast<std::int64_t>(j) - prev;
-  return step > kEscape && step <= std::numeric_limits<std::int16_t>::max() ? 1 : 3;
+  return short_step(prev, j) ? 1 : 3;
 }
 
 /// Writes candidate j after `prev` at `out`; returns the words written.
 inline std::size_t encode(std::int64_t prev, std::uint32_t j, std::int16_t* out) {
-  const std::int64_t step = static_cast<std::int64_t>(j) - prev;
-  if (step > kEscape && step <= std::numeric_limits<std::int16_t>::max()) {
+  if (short_step(prev, j)) {
+    const std::int64_t step = static_cast<std::int64_t>(j) - prev;
     out[0] = static_cast<std::int16_t>(step);
     return 1;
   }

@@ -1225,13 +1225,9 @@ class Simulation {
     const std::size_t n = particles_.n_local;
     if (neighbours_.size() != n) return work_of(particles_.kind, n);
     std::vector<int> work(n);
-    const bool wall_lists = wall_lists_ != WallLists::None;
     for (std::size_t i = 0; i < n; ++i) {
-      const auto pairs = static_cast<int>(neighbours_.count(i));
-      if (particles_.kind[i] == Kind::Fluid)
-        work[i] = kListWork + 2 * pairs;
-      else
-        work[i] = kWallWork + (wall_lists ? pairs : 0);
+      const auto pairs = static_cast<int>(neighbours_.count(i));  // 0 for a wall without a list
+      work[i] = particles_.kind[i] == Kind::Fluid ? kListWork + 2 * pairs : kWallWork + pairs;
     }
     return work;
   }

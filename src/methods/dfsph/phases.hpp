@@ -222,7 +222,7 @@ class DfsphSolver {
   /// First phase: density and factors at the new positions, then the divergence solve.
   void divergence_phase(StepContext<D>& ctx) {
     auto& p = ctx.particles;
-    summation_density(p, ctx.neighbours, ctx.kernel, p.rho);
+    summation_density(p, ctx.neighbours, p.rho);
     factors(p, ctx.neighbours);
     ExactErrorSum compression;  // the state's average compression (actual, not predicted)
     for (std::size_t i = 0; i < p.n_local; ++i)
@@ -337,7 +337,7 @@ class DfsphSolver {
     const double target = density ? s_.density_error : s_.divergence_error;
     // The base velocity: the density solve's is v_start_ + dt a (the predictor: density_phase()
     // set p.v to it and keeps a and v_start_), the divergence solve's the velocity on entry,
-    // kept in v_start_ (free until density_phase()). base_velocity() gives it.
+    // kept in v_start_ (free until density_phase()). apply_pressure() forms it.
     if (!density) v_start_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
 
     // Warm start where the base velocity compresses (SPlisHSPlasH's warmstart*Solve).

@@ -4,26 +4,20 @@
 
 #include "hybridsph/phase.hpp"
 
+#include <stdexcept>
 #include <vector>
 
 namespace hybridsph {
 
 /// rho_i = sum_j m_j W_ij over fluid and walls (including i itself): the sum the neighbour
-/// list's select() made when a phase asked for it (Phase::summed_density), else from the
-/// kernel values cached in the list. Both sum in list order over the same rounded W.
+/// list's select() made in list order as it selected the pairs. The calling phase declares
+/// Phase::summed_density().
 template <int D>
 void summation_density(const Particles<D>& p, const NeighbourList<D>& nl,
-                       const SmoothingKernel<D>& W, std::vector<double>& rho) {
-  if (nl.summed_density()) {
-    for (std::size_t i = 0; i < p.n_local; ++i) rho[i] = nl.density(i);
-    return;
-  }
-  const double w0 = W.W(0.0);
-  for (std::size_t i = 0; i < p.n_local; ++i) {
-    double sum = p.m[i] * w0;
-    nl.for_each(i, [&](std::uint32_t j, std::size_t k) { sum += p.m[j] * nl.w(k); });
-    rho[i] = sum;
-  }
+                       std::vector<double>& rho) {
+  if (!nl.summed_density())
+    throw std::logic_error("summation_density: the phase must declare summed_density()");
+  for (std::size_t i = 0; i < p.n_local; ++i) rho[i] = nl.density(i);
 }
 
 }  // namespace hybridsph
