@@ -107,33 +107,85 @@ def ensure_venv(splishsplash):
 # --------------------------------------------------------------------------------------------
 # SPlisHSPlasH worker (runs inside the venv, one process per solver)
 # --------------------------------------------------------------------------------------------
-def splishsplash_scene(method, end, out):
-    models = os.path.join(VENV, "bin", "data", "models", "UnitBox.obj")
+# SPlisHSPlasH's Akinci et al. 2012 boundary is one layer of particles sampled on the tank's
+# surface, each of volume 1 / sum_b' W(x_b - x_b') over its boundary neighbours. A fluid particle
+# dx from that layer is not at rest: for a plane sampled like a lattice of spacing dx, the layer's
+# contribution rho0 sum_b V_b W = rho0 S(dx) / S(0) (S(d): the kernel summed over a plane lattice
+# at distance d) is 214 kg/m^3 where the missing fluid layer of hybridsph's lattice gives 150, so
+# the first fluid layer starts 6.4 % compressed. The layer is at rest at the gap g where
+# S(g) / S(0) = dx^3 S(dx): g = 1.10 dx for the cubic kernel with support 2 dx. The tank's surface is
+# put there, 0.6 dx outside the fluid's edge (hybridsph's first wall layer is at dx / 2 outside it).
+SPLISHSPLASH_WALL_GAP = 1.10  # [dx] from the first fluid layer to the boundary samples
+
+# WCSPH with hybridsph's equation of state and step (docs/method.md, "WCSPH"; the case's
+# time.cfl): Tait p = B((rho / rho0)^7 - 1), B = rho0 c0^2 / 7, c0 = 10 sqrt(2 g H), H the column's
+# height; dt = cfl dx / c0 (hybridsph's summary: c0 48.52 m/s, dt 0.1145 ms). SPlisHSPlasH 2.19's
+# default stiffness is B = 50 Pa (p in Pa: TimeStepWCSPH), i.e. no pressure to speak of: the
+# column falls freely onto the floor (read back after 0.01 s: every particle at -g t).
+GRAVITY = 9.81
+CFL = 0.25
+C0 = 10.0 * (2.0 * GRAVITY * COLUMN[1]) ** 0.5
+SPLISHSPLASH_WCSPH_STIFFNESS = RHO0 * C0 ** 2 / 7.0
+SPLISHSPLASH_WCSPH_DT = CFL * DX / C0
+
+
+def splishsplash_tank(out, gap):
+    """An open-top box (no lid, as hybridsph's walls: sides x-, x+, y-, z-, z+) as an OBJ file,
+    its faces `gap` dx outside the first fluid layer, i.e. (gap - 1/2) dx outside the tank of the
+    case. The faces' normals point out of the box (the surface sampling does not read them)."""
+    e = (gap - 0.5) * DX
+    lo = [-e, -e, -e]
+    hi = [TANK[0] + e, TANK[1] + e, TANK[2] + e]
+    v = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    idx = lambda i, j, k: 1 + 4 * i + 2 * j + k  # 1-based vertex index of corner (i, j, k)
+    quads = [  # each counter-clockwise seen from outside
+        (idx(0, 0, 0), idx(0, 0, 1), idx(0, 1, 1), idx(0, 1, 0)),  # x-
+        (idx(1, 0, 0), idx(1, 1, 0), idx(1, 1, 1), idx(1, 0, 1)),  # x+
+        (idx(0, 0, 0), idx(1, 0, 0), idx(1, 0, 1), idx(0, 0, 1)),  # y- (floor)
+        (idx(0, 0, 0), idx(0, 1, 0), idx(1, 1, 0), idx(1, 0, 0)),  # z-
+        (idx(0, 0, 1), idx(1, 0, 1), idx(1, 1, 1), idx(0, 1, 1)),  # z+
+    ]
+    path = os.path.join(out, "tank.obj")
+    with open(path, "w") as f:
+        f.write("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in v))
+        for a, b, c, d in quads:
+            f.write(f"f {a} {b} {c}\nf {a} {c} {d}\n")
+    return path
+
+
+def splishsplash_scene(method, end, out, gap=None):
     wc = method == "wcsph"
+    gap = SPLISHSPLASH_WALL_GAP if gap is None else gap
     scene = {
         "Configuration": {
             "particleRadius": DX / 2,  # spacing 2 r = dx; cubic kernel, support 4 r = 2 dx
             "simulationMethod": 0 if wc else 4,  # 0 WCSPH, 4 DFSPH
-            "gravitation": [0, -9.81, 0],
+            "gravitation": [0, -GRAVITY, 0],
             "cflMethod": 1,
             "cflFactor": 1,
-            "cflMaxTimeStepSize": 0.00025 if wc else 0.005,
+            # WCSPH: SPlisHSPlasH's CFL step follows the fastest particle only, so its cap is the
+            # step hybridsph's WCSPH takes (time.cfl dx / c0); DFSPH: SPlisHSPlasH's own default.
+            "cflMaxTimeStepSize": SPLISHSPLASH_WCSPH_DT if wc else 0.005,
+            # the first step's size (before any CFL estimate; SPlisHSPlasH's default 1 ms)
+            **({"timeStepSize": SPLISHSPLASH_WCSPH_DT} if wc else {}),
             "boundaryHandlingMethod": 0,  # Akinci et al. 2012 boundary particles, as hybridsph
             "kernel": 0, "gradKernel": 0,  # cubic spline
             "stopAt": end,
+            # 2.19 does not apply these to its WCSPH (read back after initSimulation(): 50, the
+            # default), so the worker sets them again through the API (splishsplash_worker).
+            **({"stiffness": SPLISHSPLASH_WCSPH_STIFFNESS, "exponent": 7} if wc else {}),
             "enablePartioExport": False, "enableVTKExport": False, "enableStateExport": False,
             "numberOfStepsPerRenderUpdate": 1,
         },
         "Materials": [{"id": "Fluid", "density0": RHO0, "viscosityMethod": 1, "viscosity": 0.01}],
         "RigidBodies": [{
-            "geometryFile": models,
-            "translation": [TANK[0] / 2, TANK[1] / 2, TANK[2] / 2],
-            "scale": list(TANK),
-            "isDynamic": False, "isWall": True, "mapInvert": True,
-            "mapThickness": 0.0, "mapResolution": [30, 30, 30],
+            "geometryFile": splishsplash_tank(out, gap),  # in world coordinates: no transform
+            "isDynamic": False, "isWall": True,
+            "samplingMode": 1,  # regular triangle sampling (2.19's default; said explicitly)
         }],
         # SPlisHSPlasH fills a block with (end - start) / (2 r) - 1 particles per axis, from
-        # start + 2 r: start and end one radius outside give 27 x 54 x 27 at (i + 1/2) dx.
+        # start + 2 r: start and end one radius outside give 27 x 54 x 27 at (i + 1/2) dx, the
+        # positions of hybridsph's fluid particles.
         "FluidBlocks": [{"denseMode": 0, "start": [-DX / 2] * 3,
                          "end": [c + DX / 2 for c in COLUMN]}],
     }
@@ -144,9 +196,10 @@ def splishsplash_scene(method, end, out):
 
 
 def splishsplash_worker(method, end, out):
-    """Runs the scene through SimulatorBase.run() (set-up, the stepping loop, clean-up) with a
-    per-step callback that times the loop (from the end of the first step to the end of the
-    last, so set-up is excluded as in hybridsph's timers) and samples the density."""
+    """Runs the scene as SimulatorBase.run() does (initSimulation(), runSimulation(), cleanup();
+    WCSPH's stiffness set between the first two) with a per-step callback that times the loop
+    (from the end of the first step to the end of the last, so set-up is excluded as in
+    hybridsph's timers) and samples the density."""
     import time
     import numpy as np
     import pysplishsplash as sph
@@ -179,7 +232,13 @@ def splishsplash_worker(method, end, out):
             st["sampling"] += time.perf_counter() - now
 
     base.setTimeStepCB(step)
-    base.run()
+    base.initSimulation()  # what SimulatorBase.run() does, with the stiffness set in between
+    if method == "wcsph":
+        ts = sph.Simulation.getCurrent().getTimeStep()
+        ts.setValueFloat(sph.TimeStepWCSPH.STIFFNESS, SPLISHSPLASH_WCSPH_STIFFNESS)
+        ts.setValueFloat(sph.TimeStepWCSPH.EXPONENT, 7.0)
+    base.runSimulation()
+    base.cleanup()
     json.dump({"solver": "SPlisHSPlasH " + ("WCSPH" if method == "wcsph" else "DFSPH"),
                "n_fluid": st["n"], "n_wall": st["nb"], "steps": st["calls"] - 1,
                "time": st["t1"] - st["t0"], "wall": st["wall1"] - st["wall0"] - st["sampling"],
@@ -544,7 +603,10 @@ def main():
             f"`scripts/bench.py {' '.join(a for a in sys.argv[1:])}` — cases/dam_break_3d.yaml to "
             f"t = {args.end} s, release build; hybridsph 1 rank pinned to core 0 (`taskset -c 0 "
             "mpirun -np 1`), 2 ranks to cores 0,1; SPlisHSPlasH 2.19 (pysplishsplash, float32, "
-            "1 thread, Akinci boundary particles, cubic kernel with support 2 dx) on core 0. "
+            "1 thread, Akinci boundary particles sampled on an open-top tank 1.1 dx outside the fluid, "
+            "the rest distance; cubic kernel with support 2 dx; WCSPH with hybridsph's Tait "
+            f"stiffness and step, B = {SPLISHSPLASH_WCSPH_STIFFNESS:.4g} Pa, dt <= "
+            f"{1e3 * SPLISHSPLASH_WCSPH_DT:.4g} ms) on core 0. "
             "Wall times exclude set-up. The machine's 2 cores are shared with other sessions: "
             "wall figures carry their load, CPU seconds less so (hybridsph: user + sys of the whole "
             "process tree, set-up and mpirun included; SPlisHSPlasH: process time of the stepping "
