@@ -121,7 +121,8 @@ SPLISHSPLASH_WALL_GAP = 1.10  # [dx] from the first fluid layer to the boundary 
 # time.cfl): Tait p = B((rho / rho0)^7 - 1), B = rho0 c0^2 / 7, c0 = 10 sqrt(2 g H), H the column's
 # height; dt = cfl dx / c0 (hybridsph's summary: c0 48.52 m/s, dt 0.1145 ms). SPlisHSPlasH 2.19's
 # default stiffness is B = 50 Pa (p in Pa: TimeStepWCSPH), i.e. no pressure to speak of: the
-# column falls freely onto the floor (read back after 0.01 s: every particle at -g t).
+# column falls freely onto the floor (read back after 0.01 s: the ten densest particles, on the
+# floor, still moving at -g t).
 GRAVITY = 9.81
 CFL = 0.25
 C0 = 10.0 * (2.0 * GRAVITY * COLUMN[1]) ** 0.5
