@@ -11,6 +11,13 @@
 
 namespace hybridsph {
 
+/// min(x, 0), bitwise, without a branch: x - |x| is 2x (exact) for x < 0 and 0 otherwise. GCC
+/// 12 compiles std::min(x, 0.0) to a compare and a jump unless signed zeros and NaN may be
+/// ignored (-ffast-math); in the viscosity's pair loop that jump went either way on about every
+/// other pair (approaching or receding) and its mispredictions took ~10 % of the WCSPH step
+/// (2026-12-17, issue 8).
+inline double negative_part(double x) { return 0.5 * (x - std::abs(x)); }
+
 /// One fluid-neighbour pair as the viscous terms see it: a wall is at rest and takes the fluid
 /// particle's density (no-slip friction).
 template <int D>
@@ -62,9 +69,9 @@ class ArtificialViscosity : public Phase<D> {
     const double eps2 = 0.01 * h_ * h_;
     const auto& nl = ctx.neighbours;
     const double nu0 = 2.0 * alpha_ * h_ * c0_;
-    // min(v_ij . x_ij, 0) switches receding pairs off without a branch; one division per pair.
+    // min(v_ij . x_ij, 0) switches receding pairs off; one division per pair.
     add_viscous_accelerations(ctx, [&](const ViscousPair<D>& q) -> Vec<D> {
-      const double vr = std::min(q.vij.dot(q.rij), 0.0);
+      const double vr = negative_part(q.vij.dot(q.rij));
       const double Pi = -nu0 * vr / ((q.rho_i + q.rho_j) * (q.rij.squaredNorm() + eps2));
       return -(q.m_j * Pi * nl.g(q.k)) * q.rij;
     });
