@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace hybridsph {
 
@@ -104,8 +105,11 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
 
   // Counting sort by cell, then by global id within each cell (cells hold a handful of
   // particles): the order the determinism rule needs, in O(n). Scratch of this build only.
-  std::vector<std::int64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) key[i] = box.key(particles.x[i]);
+  // Cell keys in 32 bits (cell_start below has one 32-bit entry per cell anyway).
+  if (ncells >= std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("neighbour lists: more than 2^32 - 2 cells around one rank");
+  std::vector<std::uint32_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = static_cast<std::uint32_t>(box.key(particles.x[i]));
   std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(ncells) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(key[i]) + 1];
   for (std::size_t c = 0; c < static_cast<std::size_t>(ncells); ++c)
@@ -128,54 +132,122 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   std::vector<Vec<D>> xs(n);
   for (std::size_t s = 0; s < n; ++s) xs[s] = particles.x[order[s]];
 
-  // Stencil offsets in a fixed order.
+  // Stencil offsets in a fixed order: x fastest, so each row of D == 1 ? 1 : 3^(D-1) rows
+  // is three consecutive cells, one contiguous run of `order` (the same candidates in the
+  // same order as cell by cell).
   const auto stencil = box.stencil();
+  constexpr std::size_t kRows = stencil.size() / 3;
+  // Kinds in cell order too, and the fluid particles before each: a wall that lists its fluid
+  // partners only tests them per candidate, and skips every row without fluid (most walls
+  // are far from the fluid: they search nothing).
+  std::vector<std::uint8_t> fluid_s;
+  std::vector<std::uint32_t> fluid_before;
+  if (walls == WallLists::FluidPartners) {
+    fluid_s.resize(n);
+    fluid_before.resize(n + 1);
+    fluid_before[0] = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      fluid_s[s] = particles.kind[order[s]] == Kind::Fluid;
+      fluid_before[s + 1] = fluid_before[s] + fluid_s[s];
+    }
+  }
+  // One particle's candidates before coding: at most a stencil's particles.
+  std::size_t widest = 0;
+  for (std::size_t c = 0; c + 3 <= static_cast<std::size_t>(ncells); ++c)
+    widest = std::max<std::size_t>(widest, cell_start[c + 3] - cell_start[c]);
+  std::vector<std::uint32_t> found_j(kRows * widest + 1);
 
-  // Two passes, count then fill, so that the candidates take exactly their size (no growth
-  // by doubling, whose slack and reallocation copies would set the peak memory).
   const std::size_t nlocal = particles.n_local;
   release(cand_code_);
   std::vector<std::uint32_t>(nlocal + 1, 0).swap(cand_offsets_);
-  std::size_t total = 0;
-  n_candidates_ = 0;
-  most_ = 0;
-  for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1) {
-      if (total > std::numeric_limits<std::uint32_t>::max())
-        throw std::length_error(
-            "neighbour lists: more than 2^32 - 1 candidate words on one rank; use more ranks");
-      for (std::size_t i = 0; i < nlocal; ++i) cand_offsets_[i + 1] += cand_offsets_[i];
-      cand_code_.reserve(total);
-      cand_code_.resize(total);
-    }
-    for (std::size_t i = 0; i < nlocal; ++i) {
-      const bool fluid = particles.kind[i] == Kind::Fluid;
-      if (!fluid && walls == WallLists::None) continue;
-      const bool fluid_partners_only = !fluid && walls == WallLists::FluidPartners;
-      const Vec<D> xi = particles.x[i];
-      std::size_t out = pass == 1 ? cand_offsets_[i] : 0, found = 0;
-      std::int64_t prev = static_cast<std::int64_t>(i);
-      for (const std::int64_t off : stencil) {
-        const auto c = static_cast<std::size_t>(key[i] + off);
-        for (std::size_t s = cell_start[c]; s < cell_start[c + 1]; ++s) {
+  // Particle i's candidates, in stencil order, into found_j; returns their count. Branch-free
+  // compaction: every particle of the stencil is written, the count advances for candidates
+  // only (about one in six is one: a test that way mispredicts too often to branch on).
+  auto search = [&](std::size_t i) -> std::size_t {
+    const Vec<D> xi = particles.x[i];
+    std::size_t found = 0;
+    auto rows = [&](auto fluid_only) {
+      for (std::size_t row = 0; row < kRows; ++row) {
+        const auto c = static_cast<std::size_t>(key[i] + stencil[3 * row]);  // the row's first
+        if (fluid_only && fluid_before[cell_start[c + 3]] == fluid_before[cell_start[c]]) continue;
+        for (std::size_t s = cell_start[c]; s < cell_start[c + 3]; ++s) {
           const std::uint32_t j = order[s];
-          if ((xs[s] - xi).squaredNorm() < r2max && j != i &&
-              !(fluid_partners_only && particles.kind[j] != Kind::Fluid)) {
-            out += pass == 1 ? encode(prev, j, cand_code_.data() + out) : code_words(prev, j);
-            prev = j;
-            ++found;
-          }
+          found_j[found] = j;
+          std::size_t keep = static_cast<std::size_t>((xs[s] - xi).squaredNorm() < r2max) &
+                             static_cast<std::size_t>(j != i);
+          if constexpr (fluid_only) keep &= fluid_s[s];
+          found += keep;
         }
       }
-      if (pass == 0) {
-        cand_offsets_[i + 1] = static_cast<std::uint32_t>(
-            std::min<std::size_t>(out, std::numeric_limits<std::uint32_t>::max()));
-        total += out;
-        n_candidates_ += found;
-        most_ = std::max(most_, found);
-      }
+    };
+    if (particles.kind[i] != Kind::Fluid && walls == WallLists::FluidPartners)
+      rows(std::true_type{});
+    else
+      rows(std::false_type{});
+    return found;
+  };
+  auto listed = [&](std::size_t i) {
+    return particles.kind[i] == Kind::Fluid || walls != WallLists::None;
+  };
+
+  // The code words of the `found` candidates of particle i in found_j.
+  auto words_of = [&](std::size_t i, std::size_t found) {
+    std::size_t words = 0;
+    std::int64_t prev = static_cast<std::int64_t>(i);
+    for (std::size_t k = 0; k < found; ++k) {
+      words += code_words(prev, found_j[k]);
+      prev = found_j[k];
     }
+    return words;
+  };
+
+  // The code words are written in one search, into an array sized from the last build's count
+  // plus 1/32 (particles move little between builds). When that is too short, or at the
+  // first build, a counting search sizes it exactly and a second search fills it: the
+  // candidates take their size without growth by doubling, whose slack and reallocation copy
+  // would set the peak memory.
+  auto fill = [&](std::size_t words) -> bool {
+    cand_code_.reserve(words);
+    cand_code_.resize(words);
+    std::size_t out = 0;
+    n_candidates_ = 0;
+    most_ = 0;
+    for (std::size_t i = 0; i < nlocal; ++i) {
+      cand_offsets_[i] = static_cast<std::uint32_t>(out);
+      if (!listed(i)) continue;
+      const std::size_t found = search(i);
+      if (out + words_of(i, found) > words) return false;
+      std::int64_t prev = static_cast<std::int64_t>(i);
+      for (std::size_t k = 0; k < found; ++k) {
+        out += encode(prev, found_j[k], cand_code_.data() + out);
+        prev = found_j[k];
+      }
+      n_candidates_ += found;
+      most_ = std::max(most_, found);
+    }
+    cand_offsets_[nlocal] = static_cast<std::uint32_t>(out);
+    cand_code_.resize(out);
+    return true;
+  };
+  auto count_words = [&] {
+    std::size_t words = 0;
+    for (std::size_t i = 0; i < nlocal; ++i)
+      if (listed(i)) words += words_of(i, search(i));
+    return words;
+  };
+  auto check = [](std::size_t words) {
+    if (words > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error(
+          "neighbour lists: more than 2^32 - 1 candidate words on one rank; use more ranks");
+    return words;
+  };
+  const bool filled = last_words_ > 0 && fill(check(last_words_ + last_words_ / 32 + 256));
+  if (!filled) {
+    release(cand_code_);
+    if (!fill(check(count_words())))
+      throw std::logic_error("neighbour lists: the candidates outgrew their exact count");
   }
+  last_words_ = cand_code_.size();
   // Build positions of the fluid only (walls do not move): 24 B less per wall particle.
   std::size_t moving = 0;
   for (std::size_t i = 0; i < nlocal; ++i) moving += particles.kind[i] == Kind::Fluid ? 1 : 0;

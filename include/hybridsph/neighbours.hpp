@@ -124,6 +124,7 @@ class NeighbourList {
   std::vector<std::uint32_t> cand_offsets_;
   std::vector<std::int16_t> cand_code_;
   std::size_t n_candidates_ = 0, most_ = 0;  ///< candidates in all, and of the fullest list
+  std::size_t last_words_ = 0;               ///< code words of the last build (sizes the next one)
   std::vector<Vec<D>> x_build_;
   double radius_ = 0.0;
   // The pairs of this step (the arrays hold a little more than offsets_.back(): grown to an

@@ -16,7 +16,9 @@ namespace hybridsph {
 /// ignored (-ffast-math); in the viscosity's pair loop that jump went either way on about every
 /// other pair (approaching or receding) and its mispredictions took ~10 % of the WCSPH step
 /// (2026-12-17, issue 8).
-inline double negative_part(double x) { return 0.5 * (x - std::abs(x)); }
+inline double negative_part(double x) {
+  return 0.5 * (x - std::abs(x));
+}
 
 /// One fluid-neighbour pair as the viscous terms see it: a wall is at rest and takes the fluid
 /// particle's density (no-slip friction).
