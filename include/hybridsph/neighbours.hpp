@@ -50,8 +50,10 @@ class NeighbourList {
   /// Candidates: for every local particle (walls as `walls` says), all particles closer than
   /// `radius`, excluding itself. `grid` gives the cell alignment and edge (>= radius).
   /// Remembers the local positions for displacement(). Call select() before reading pairs.
-  /// Every array is allocated at its exact size (counted first); the build's scratch and the
-  /// last step's pairs are released, so a build never holds two generations of lists.
+  /// The candidates' code is allocated at the last build's size plus 1/32 (at the exact,
+  /// counted size at the first build or when that is short), never grown by doubling; the
+  /// build's scratch and the last step's pairs are released, so a build never holds two
+  /// generations of lists.
   void build(const Particles<D>& particles, const CellGrid<D>& grid, double radius,
              WallLists walls);
   void build(const Particles<D>& particles, const CellGrid<D>& grid, double radius,
