@@ -50,8 +50,10 @@ class NeighbourList {
   /// Candidates: for every local particle (walls as `walls` says), all particles closer than
   /// `radius`, excluding itself. `grid` gives the cell alignment and edge (>= radius).
   /// Remembers the local positions for displacement(). Call select() before reading pairs.
-  /// Every array is allocated at its exact size (counted first); the build's scratch and the
-  /// last step's pairs are released, so a build never holds two generations of lists.
+  /// The candidates' code is allocated at the last build's size plus 1/32 (at the exact,
+  /// counted size at the first build or when that is short), never grown by doubling; the
+  /// build's scratch and the last step's pairs are released, so a build never holds two
+  /// generations of lists.
   void build(const Particles<D>& particles, const CellGrid<D>& grid, double radius,
              WallLists walls);
   void build(const Particles<D>& particles, const CellGrid<D>& grid, double radius,
@@ -124,6 +126,7 @@ class NeighbourList {
   std::vector<std::uint32_t> cand_offsets_;
   std::vector<std::int16_t> cand_code_;
   std::size_t n_candidates_ = 0, most_ = 0;  ///< candidates in all, and of the fullest list
+  std::size_t last_words_ = 0;               ///< code words of the last build (sizes the next one)
   std::vector<Vec<D>> x_build_;
   double radius_ = 0.0;
   // The pairs of this step (the arrays hold a little more than offsets_.back(): grown to an
