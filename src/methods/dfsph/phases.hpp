@@ -222,11 +222,11 @@ class DfsphSolver {
   /// First phase: density and factors at the new positions, then the divergence solve.
   void divergence_phase(StepContext<D>& ctx) {
     auto& p = ctx.particles;
+    list_fluid(p);
     summation_density(p, ctx.neighbours, p.rho);
     factors(p, ctx.neighbours);
     ExactErrorSum compression;  // the state's average compression (actual, not predicted)
-    for (std::size_t i = 0; i < p.n_local; ++i)
-      if (p.kind[i] == Kind::Fluid) compression.add(p.rho[i] / s_.rho0 - 1.0);
+    for (const std::uint32_t i : fluid_) compression.add(p.rho[i] / s_.rho0 - 1.0);
     compression.reduce(ctx.comm);
 
     // The step that moved the positions (at step 0: the first one).
@@ -243,19 +243,17 @@ class DfsphSolver {
   void density_phase(StepContext<D>& ctx) {
     if (!ctx.step_follows) return;  // the final evaluation: the last step's pressure stays
     auto& p = ctx.particles;
-    const std::size_t n = p.n_local;
     const double dt = ctx.dt;
-    v_start_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
     // p.a keeps the non-pressure acceleration through the solve (only a_pressure_ changes).
-    for (std::size_t i = 0; i < n; ++i)
-      if (p.kind[i] == Kind::Fluid) p.v[i] += dt * p.a[i];
+    keep_velocity(p);
+    for (const std::uint32_t i : fluid_) p.v[i] += dt * p.a[i];
     ctx.refresh_ghosts({Field::Velocity});
     const double warm = last_dt_ > 0 ? (last_dt_ / dt) * (last_dt_ / dt) : 1.0;
     const Result r = solve(ctx, /*density=*/true, dt, warm);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
-      p.a[i] += a_pressure_[i];
-      p.v[i] = v_start_[i];  // the stepper's v += dt a does the update
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
+      const std::uint32_t i = fluid_[fi];
+      p.a[i] += a_pressure_[fi];
+      p.v[i] = v_start_[fi];  // the stepper's v += dt a does the update
     }
     // The ghosts keep the predicted velocities: nothing reads them before the next halo build.
     last_dt_ = dt;
@@ -283,8 +281,7 @@ class DfsphSolver {
     const double r0 = s_.wall_range;
     const double closing = s_.wall_step * r0, core = kWallCore * r0;
     double vmax = 0.0, amax = 0.0, limit = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
+    for (const std::uint32_t i : fluid_) {
       const Vec<D> v = p.v[i] + dt * p.a[i];
       vmax = std::max(vmax, v.norm());
       amax = std::max(amax, p.a[i].norm());
@@ -307,12 +304,39 @@ class DfsphSolver {
     return limit;
   }
 
-  /// alpha_i of every local fluid particle (0 for walls and for a particle without neighbours).
+  /// fluid_: the local fluid particles in storage order, for this step (particles migrate only
+  /// between steps, and the divergence phase runs first).
+  void list_fluid(const Particles<D>& p) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < p.n_local; ++i) n += p.kind[i] == Kind::Fluid ? 1 : 0;
+    size_for(fluid_, n);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (p.kind[i] == Kind::Fluid) fluid_[k++] = static_cast<std::uint32_t>(i);
+  }
+  /// v_start_: the local fluid's p.v.
+  void keep_velocity(const Particles<D>& p) {
+    size_for(v_start_, fluid_.size());
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) v_start_[fi] = p.v[fluid_[fi]];
+  }
+  /// Sizes a scratch array to n entries, every one of which its user then writes: it grows
+  /// without copying its old entries (freed first) and with 1/32 room, as the fluid count of a
+  /// rank changes between steps (std::vector's own growth would double it).
+  template <class T>
+  static void size_for(std::vector<T>& a, std::size_t n) {
+    if (n > a.capacity()) {
+      a = std::vector<T>();
+      a.reserve(n + n / 32);
+    }
+    a.resize(n);
+  }
+
+  /// alpha_ of every local fluid particle (0 for a particle without neighbours).
   void factors(const Particles<D>& p, const NeighbourList<D>& nl) {
     const double inv_rho0 = 1.0 / s_.rho0;
-    alpha_.assign(p.n_local, 0.0);
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
+    size_for(alpha_, fluid_.size());
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
+      const std::uint32_t i = fluid_[fi];
       const double Vi = p.m[i] * inv_rho0;
       Vec<D> sum = Vec<D>::Zero();
       double sum_sq = 0.0;
@@ -323,7 +347,7 @@ class DfsphSolver {
           sum_sq += Vi * p.m[j] * inv_rho0 * (nl.g(k) * nl.g(k)) * (p.x[i] - p.x[j]).squaredNorm();
       });
       const double denom = sum.squaredNorm() + sum_sq;
-      alpha_[i] = denom > 0.0 ? 1.0 / denom : 0.0;
+      alpha_[fi] = denom > 0.0 ? 1.0 / denom : 0.0;
     }
   }
 
@@ -338,14 +362,18 @@ class DfsphSolver {
     // The base velocity: the density solve's is v_start_ + dt a (the predictor: density_phase()
     // set p.v to it and keeps a and v_start_), the divergence solve's the velocity on entry,
     // kept in v_start_ (free until density_phase()). apply_pressure() forms it.
-    if (!density) v_start_.assign(p.v.begin(), p.v.begin() + static_cast<std::ptrdiff_t>(n));
+    if (!density) keep_velocity(p);
 
     // Warm start where the base velocity compresses (SPlisHSPlasH's warmstart*Solve).
     residuals(ctx, density, dt);
     const double warm = s_.warm_start * warm_scale / s_.rho0;
     for (std::size_t i = 0; i < n; ++i)
-      P[i] = p.kind[i] == Kind::Fluid && residual_[i] > 0.0 ? warm * P[i] : 0.0;
-    wall_geometry(ctx, density);  // the walls' P stays 0 where no fluid is near
+      if (p.kind[i] != Kind::Fluid) P[i] = 0.0;  // wall_pressure(): those near fluid
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
+      const std::uint32_t i = fluid_[fi];
+      P[i] = residual_[fi] > 0.0 ? warm * P[i] : 0.0;
+    }
+    wall_geometry(ctx, density);
     publish_pressure(ctx, P, density);
     apply_pressure(ctx, P, dt, density);
     ExactErrorSum error = residuals(ctx, density, dt);
@@ -357,8 +385,8 @@ class DfsphSolver {
       // The walls' P from the P every particle (local or ghost) had after the last pass, then
       // the fluid's update: one refresh sends both (the walls lag one pass behind the fluid).
       wall_pressure(ctx, P);
-      for (std::size_t i = 0; i < n; ++i)
-        if (p.kind[i] == Kind::Fluid) P[i] += step * alpha_[i] * residual_[i];
+      for (std::size_t fi = 0; fi < fluid_.size(); ++fi)
+        P[fluid_[fi]] += step * alpha_[fi] * residual_[fi];
       ctx.refresh_ghosts({density ? Field::Pressure : Field::DivPressure});
       apply_pressure(ctx, P, dt, density);
       error = residuals(ctx, density, dt);
@@ -444,16 +472,16 @@ class DfsphSolver {
     auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double inv_rho0 = 1.0 / s_.rho0;
-    a_pressure_.resize(p.n_local);
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
+    size_for(a_pressure_, fluid_.size());
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
+      const std::uint32_t i = fluid_[fi];
       Vec<D> acc = Vec<D>::Zero();
       nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
         acc -= (p.m[j] * inv_rho0 * (P[i] + P[j]) * nl.g(k)) * Vec<D>(p.x[i] - p.x[j]);
       });
-      a_pressure_[i] = acc;
+      a_pressure_[fi] = acc;
       // The base velocity (see solve()), bitwise the p.v the predictor wrote.
-      const Vec<D> base = density ? Vec<D>(v_start_[i] + dt * p.a[i]) : v_start_[i];
+      const Vec<D> base = density ? Vec<D>(v_start_[fi] + dt * p.a[i]) : v_start_[fi];
       p.v[i] = base + dt * acc;
     }
     ctx.refresh_ghosts({Field::Velocity});
@@ -465,10 +493,10 @@ class DfsphSolver {
     const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double inv_rho0 = 1.0 / s_.rho0;
-    residual_.assign(p.n_local, 0.0);
+    size_for(residual_, fluid_.size());
     ExactErrorSum error;
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      if (p.kind[i] != Kind::Fluid) continue;
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
+      const std::uint32_t i = fluid_[fi];
       double div = 0.0;
       nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
         // Walls at rest: their v is exactly 0, so v_i - v_b = v_i without a branch per pair.
@@ -482,7 +510,7 @@ class DfsphSolver {
         r = nl.count(i) >= s_.min_neighbours ? std::max(div, 0.0) : 0.0;
         error.add(dt * r);
       }
-      residual_[i] = r;
+      residual_[fi] = r;
     }
     error.reduce(ctx.comm);
     return error;
@@ -492,13 +520,15 @@ class DfsphSolver {
   double last_dt_ = 0.0;             ///< the last step taken (0 before the first)
   double last_divergence_dt_ = 0.0;  ///< the dt of the last divergence solve
   double dt_limit_ = std::numeric_limits<double>::infinity();  ///< step_limit() of the last step
-  // Per local particle, valid within a step (particles migrate only between steps).
+  // Valid within a step (particles migrate only between steps): the local fluid particles, and
+  // per local fluid particle, indexed by its position fi in fluid_ (the walls need none).
+  std::vector<std::uint32_t> fluid_;
   std::vector<double> alpha_, residual_;
+  std::vector<Vec<D>> v_start_, a_pressure_;
   std::vector<std::uint32_t> walls_;          ///< local walls with fluid partners
   std::vector<double> wall_den_, wall_body_;  ///< their sum_f W_bf, g . sum_f x_bf W_bf
   std::vector<std::size_t> wall_start_;       ///< walls_[w]'s W_bf: wall_w_[wall_start_[w]..]
   std::vector<PairReal> wall_w_;              ///< W_bf per fluid partner, in list order
-  std::vector<Vec<D>> v_start_, a_pressure_;
 };
 
 /// First phase of a DFSPH step: density, factors, divergence-free solve (corrects v).
