@@ -163,6 +163,12 @@ class LiquidPairForce : public Phase<D> {
 /// a_(n+1), not known before the pressure, predicted by a_n (dr = v dt + a_n dt^2 / 2 for any
 /// beta1, as the gas flavour does), and the pressure p = K (rho / rho0 - 1), K = rho0 c0^2,
 /// negative values set to 0 (a free surface carries no tension; cohesion is the potential's).
+///
+/// The displacement lives in p.a_prev, in place of the a_n it is made from (issue 8: no
+/// displacement array, 24 B per particle, walls and ghosts included): a_n is read by nothing
+/// else of the step, and the stepper's integrate() writes the step's a there before anything
+/// reads a_prev again (the next step, a migration, a checkpoint). So for the rest of the step
+/// a_prev holds dr (0 for walls), on the ghosts too.
 template <int D>
 class EosDisplacementPressure : public Phase<D> {
  public:
@@ -176,25 +182,25 @@ class EosDisplacementPressure : public Phase<D> {
   bool cached_w() const override { return false; }
   bool cached_g() const override { return false; }
   FieldSet fields() const override {
-    return {Field::Density, Field::Pressure, Field::Displacement, Field::AccelPrev,
-            Field::Acceleration};
+    return {Field::Density, Field::Pressure, Field::AccelPrev, Field::Acceleration};
   }
   FieldSet refresh_after() const override { return {Field::Density, Field::Pressure}; }
   void run(StepContext<D>& ctx) override {
     auto& p = ctx.particles;
+    std::vector<Vec<D>>& dr = p.a_prev;  // a_n in, dr out (see above)
     for (std::size_t i = 0; i < p.n_local; ++i)
-      p.dr[i] = p.kind[i] == Kind::Fluid
-                    ? hybrid::newmark_displacement(p.v[i], p.a_prev[i], p.a_prev[i], ctx.dt, beta1_)
-                    : Vec<D>::Zero();
-    ctx.refresh_ghosts({Field::Displacement});
+      dr[i] = p.kind[i] == Kind::Fluid
+                  ? hybrid::newmark_displacement(p.v[i], dr[i], dr[i], ctx.dt, beta1_)
+                  : Vec<D>::Zero();
+    ctx.refresh_ghosts({Field::AccelPrev});
     const auto& W = ctx.kernel;
     const auto& nl = ctx.neighbours;
     const double w0 = W.W(0.0);
     for (std::size_t i = 0; i < p.n_local; ++i) {
-      const Vec<D> yi = p.x[i] + p.dr[i];
+      const Vec<D> yi = p.x[i] + dr[i];
       double rho = p.m[i] * w0;
       nl.for_each(i, [&](std::uint32_t j, std::size_t) {
-        rho += p.m[j] * W.W((yi - p.x[j] - p.dr[j]).norm());
+        rho += p.m[j] * W.W((yi - p.x[j] - dr[j]).norm());
       });
       p.rho[i] = rho;
       p.p[i] = p.kind[i] == Kind::Fluid ? std::max(0.0, K_ * (rho / rho0_ - 1.0)) : 0.0;
