@@ -367,8 +367,8 @@ class DfsphSolver {
     // Warm start where the base velocity compresses (SPlisHSPlasH's warmstart*Solve).
     residuals(ctx, density, dt);
     const double warm = s_.warm_start * warm_scale / s_.rho0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (p.kind[i] != Kind::Fluid) P[i] = 0.0;  // wall_pressure(): those near fluid
+    for (std::size_t i = 0; i < n; ++i)  // walls 0; wall_pressure() sets those near fluid
+      if (p.kind[i] != Kind::Fluid) P[i] = 0.0;
     for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
       const std::uint32_t i = fluid_[fi];
       P[i] = residual_[fi] > 0.0 ? warm * P[i] : 0.0;
