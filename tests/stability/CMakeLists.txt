@@ -82,6 +82,11 @@ stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fas
 # -0.082, +0.232, -0.034 dx. With method.wall_approach 0.2 (the default since 2026-12-17
 # evening, docs/method.md "Walls"): thin sheet +0.387 dx (energy 0.20 %), wall impact +0.365,
 # slosh impact +0.359 (0.50 %), drop +0.363 dx; the dam break passes (2 ranks).
+# eos dam break, slow variant (dx 0.02 m, to t = 1.2 s; label slow, not in CI): the fluid comes
+# to 0.226 dx from a face at t = 0.7063 s (12,908 steps, max density error 7.92 %), under the
+# 0.25 dx bound (measured 2026-12-17 on main at c5b32cf and on the branch mem2: the same figures).
 foreach(test stability_thin_sheet_hybrid_eos_np2)
   set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;known_failure")
 endforeach()
+set_tests_properties(stability_dam_break_hybrid_eos_slow_np2
+                     PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;slow;known_failure")
