@@ -242,7 +242,7 @@ class Simulation {
     // A splash may rise out of an open tank: only a particle beyond the walls plus a support
     // radius plus a quarter of the domain's extent on that axis has escaped.
     for (int k = 0; k < D; ++k)
-      watch_margin_[k] = resolved_.support + (c.walls.any() ? c.walls.layers * c.dx : 0.0) +
+      watch_margin_[k] = resolved_.support + (c.walls.any() ? wall_layers(c) * c.dx : 0.0) +
                          0.25 * (c.domain.hi[k] - c.domain.lo[k]);
     if (rank_ == 0)
       for (const auto& w : resolved_warnings(c, resolved_)) std::fprintf(stderr, "%s\n", w.c_str());
