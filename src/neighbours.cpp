@@ -216,7 +216,8 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
       cand_offsets_[i] = static_cast<std::uint32_t>(out);
       if (!listed(i)) continue;
       const std::size_t found = search(i);
-      if (out + words_of(i, found) > words) return false;
+      // At most 3 words per candidate: the exact count only when that bound does not fit.
+      if (out + 3 * found > words && out + words_of(i, found) > words) return false;
       std::int64_t prev = static_cast<std::int64_t>(i);
       for (std::size_t k = 0; k < found; ++k) {
         out += encode(prev, found_j[k], cand_code_.data() + out);

@@ -14,8 +14,8 @@ namespace hybridsph {
 /// min(x, 0), bitwise, without a branch: x - |x| is 2x (exact) for x < 0 and 0 otherwise. GCC
 /// 12 compiles std::min(x, 0.0) to a compare and a jump unless signed zeros and NaN may be
 /// ignored (-ffast-math); in the viscosity's pair loop that jump went either way on about every
-/// other pair (approaching or receding) and its mispredictions took ~10 % of the WCSPH step
-/// (2026-12-17, issue 8).
+/// other pair (approaching or receding): the artificial viscosity's phase took 22 % less time
+/// without it on the 3D dam break (2026-12-17, issue 8).
 inline double negative_part(double x) {
   return 0.5 * (x - std::abs(x));
 }
