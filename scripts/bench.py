@@ -5,6 +5,7 @@
                                 [--before-rev REV | --before BINARY] [--skins 0,0.1,0.2,0.3]
                                 [--no-splishsplash] [--skin S] [--quick] [--write]
                                 [--repeat N] [--set KEY=VALUE ...]
+    scripts/bench.py --flow [END_TIME] [--write]
 
 The page's tables and plot are remade by one command (the lead's full run, ~1 h on a quiet
 2-core machine):
@@ -47,6 +48,15 @@ fastest hybridsph method whose average density error is at most 0.1 %. The load 
 (uptime) before and after the runs is written with the tables. --write puts the tables, the plot
 docs/bench_dam_break_3d.png and the per-phase tables into docs/benchmarks.md (replacing only
 the section this script wrote before). The machine is shared: compare ratios of one run.
+
+--flow runs only DFSPH, over the flow (END_TIME default 1.0 s: the surge, the impact on the far
+wall and the run-up), where the 0.02 s window says little about a solver whose step grows and
+shrinks with the flow: hybridsph (1 rank, core 1) and SPlisHSPlasH (core 0) started together, at
+each code's default density target (1e-4 / maxError 0.01 %) and at a 0.1 % target (1e-3 /
+0.1 %), then hybridsph alone at the 0.1 % target with SPlisHSPlasH's CFL number (FLOW_PAIRS):
+steps, mean dt, density passes per step, CPU and wall seconds per simulated second, average and
+max density error, fluid removed through the open top; --write puts the table into its own
+section of docs/benchmarks.md. About 12 minutes on a quiet 2-core machine.
 """
 import argparse
 import glob
@@ -196,11 +206,12 @@ def splishsplash_scene(method, end, out, gap=None):
     return path
 
 
-def splishsplash_worker(method, end, out):
+def splishsplash_worker(method, end, out, max_error=None):
     """Runs the scene as SimulatorBase.run() does (initSimulation(), runSimulation(), cleanup();
-    WCSPH's stiffness set between the first two) with a per-step callback that times the loop
-    (from the end of the first step to the end of the last, so set-up is excluded as in
-    hybridsph's timers) and samples the density."""
+    WCSPH's stiffness and DFSPH's max_error (its maxError, in %, when given) set between the
+    first two) with a per-step callback that times the loop (from the end of the first step to
+    the end of the last, so set-up is excluded as in hybridsph's timers), samples the density
+    and counts DFSPH's density passes."""
     import time
     import numpy as np
     import pysplishsplash as sph
@@ -210,7 +221,7 @@ def splishsplash_worker(method, end, out):
               useCache=False)
     base.setValueFloat(base.STOP_AT, end)
     sample = sample_interval(end)
-    st = {"calls": 0, "samples": [], "next": sample, "sampling": 0.0}
+    st = {"calls": 0, "samples": [], "next": sample, "sampling": 0.0, "passes": 0}
 
     def step():
         now = time.perf_counter()
@@ -224,6 +235,9 @@ def splishsplash_worker(method, end, out):
                              for k in range(sim.numberOfBoundaryModels())))
         st["calls"] += 1
         st.update(wall1=now, cpu1=time.process_time(), t1=t)
+        if method == "dfsph" and st["calls"] > 1:  # the passes of the step just timed
+            st["passes"] += sph.Simulation.getCurrent().getTimeStep().getValueInt(
+                sph.TimeStepDFSPH.SOLVER_ITERATIONS)
         if t >= st["next"] - 1e-9:
             fm = st["fm"]
             rho = np.frombuffer(fm.getFieldBuffer("density"), dtype=np.float32, count=st["n"])
@@ -238,12 +252,18 @@ def splishsplash_worker(method, end, out):
         ts = sph.Simulation.getCurrent().getTimeStep()
         ts.setValueFloat(sph.TimeStepWCSPH.STIFFNESS, SPLISHSPLASH_WCSPH_STIFFNESS)
         ts.setValueFloat(sph.TimeStepWCSPH.EXPONENT, 7.0)
+    if method == "dfsph" and max_error is not None:
+        ts = sph.Simulation.getCurrent().getTimeStep()
+        ts.setValueFloat(sph.TimeStepDFSPH.MAX_ERROR, max_error)
+        if abs(ts.getValueFloat(sph.TimeStepDFSPH.MAX_ERROR) - max_error) > 1e-6 * max_error:
+            sys.exit(f"SPlisHSPlasH did not take maxError = {max_error} %")
     base.runSimulation()
     base.cleanup()
     json.dump({"solver": "SPlisHSPlasH " + ("WCSPH" if method == "wcsph" else "DFSPH"),
                "n_fluid": st["n"], "n_wall": st["nb"], "steps": st["calls"] - 1,
                "time": st["t1"] - st["t0"], "wall": st["wall1"] - st["wall0"] - st["sampling"],
-               "cpu": st["cpu1"] - st["cpu0"], "samples": st["samples"]},
+               "cpu": st["cpu1"] - st["cpu0"], "samples": st["samples"],
+               "passes": st["passes"] / max(1, st["calls"] - 1) if method == "dfsph" else None},
               open(os.path.join(out, "result.json"), "w"))
 
 
@@ -298,11 +318,16 @@ def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None, overri
             "memory": s.get("memory")}
 
 
+def splishsplash_command(method, end, out, max_error=None):
+    cmd = ["taskset", "-c", "0", VPY, os.path.abspath(__file__), "--worker", method, str(end), out]
+    return cmd + ([str(max_error)] if max_error is not None else [])
+
+
 def run_splishsplash(method, end, tmp):
     out = os.path.join(tmp, f"splishsplash_{method}")
     os.makedirs(out, exist_ok=True)
     env = dict(os.environ, LD_PRELOAD=GLDISPATCH, OMP_NUM_THREADS="1")
-    cmd = ["taskset", "-c", "0", VPY, os.path.abspath(__file__), "--worker", method, str(end), out]
+    cmd = splishsplash_command(method, end, out)
     rss, _ = timed(cmd, out, env)
     r = json.load(open(os.path.join(out, "result.json")))
     r.update(ranks=1, rss=rss, cmd=cmd)
@@ -510,11 +535,139 @@ def plot(results, path):
     fig.savefig(path, dpi=120)
 
 
-def write_doc(text):
+# --------------------------------------------------------------------------------------------
+# DFSPH over the flow (--flow): both codes at once, each on its own core
+# --------------------------------------------------------------------------------------------
+# (what is compared, hybridsph's --set overrides, SPlisHSPlasH's maxError in % or None: no
+# SPlisHSPlasH run). maxError is SPlisHSPlasH's target for its average density error, as
+# hybridsph's method.density_error (a fraction); its divergence target stays at 0.1 % in both.
+FLOW_PAIRS = [
+    ("each code's default target: hybridsph `method.density_error` 1e-4, SPlisHSPlasH "
+     "`maxError` 0.01 %", [], 0.01),
+    ("a 0.1 % target: hybridsph `method.density_error` 1e-3, SPlisHSPlasH `maxError` 0.1 %",
+     ["method.density_error=0.001"], 0.1),
+    ("a 0.1 % target, hybridsph at SPlisHSPlasH's CFL number (`time.cfl` 0.4: dt <= 0.4 dx / "
+     "v, SPlisHSPlasH's cflFactor 1 x 0.4 x diameter / v)",
+     ["method.density_error=0.001", "time.cfl=0.4"], None),
+]
+FLOW_BEGIN, FLOW_END = "<!-- bench.py --flow: begin -->", "<!-- bench.py --flow: end -->"
+
+
+def start_timed(cmd, out, env):
+    tfile = os.path.normpath(out) + ".time.txt"
+    return subprocess.Popen(["/usr/bin/time", "-f", "%M %U %S", "-o", tfile] + cmd, env=env), tfile
+
+
+def read_time(tfile):
+    rss_kb, user, sys_s = open(tfile).read().split()[-3:]
+    return int(rss_kb) * 1024, float(user) + float(sys_s)
+
+
+def flow_row(code, label, r):
+    T = r["time"]
+    avg = sum(x[1] for x in r["samples"]) / max(1, len(r["samples"]))
+    mx = max((x[2] for x in r["samples"]), default=0.0)
+    return {"code": code, "label": label, "T": T, "steps": r["steps"], "dt": T / max(1, r["steps"]),
+            "passes": r.get("passes"), "cpu_per_sim": r["cpu"] / T, "wall_per_sim": r["wall"] / T,
+            "avg": avg, "max": mx, "removed": r.get("removed"), "rc": r.get("rc", 0)}
+
+
+def run_flow(end, tmp, env):
+    """Each FLOW_PAIRS entry: hybridsph DFSPH on core 1 (1 rank, no mpirun) and SPlisHSPlasH's
+    DFSPH on core 0, started together; returns one row per run."""
+    rows = []
+    sph_env = dict(env, LD_PRELOAD=GLDISPATCH)
+    for k, (label, overrides, max_error) in enumerate(FLOW_PAIRS):
+        hout = os.path.join(tmp, f"flow{k}_hybridsph")
+        os.makedirs(hout)
+        hcmd = ["taskset", "-c", "1", BINARY, CASE, "--output", hout, "--quiet", "--set",
+                "method.type=dfsph", "--set", f"time.end={end}", "--set",
+                f"output.interval={sample_interval(end)}"]
+        for o in overrides:
+            hcmd += ["--set", o]
+        print(f"DFSPH over the flow to t = {end} s: {label} ...", flush=True)
+        procs = [("hybridsph",) + start_timed(hcmd, hout, env)]
+        if max_error is not None:
+            sout = os.path.join(tmp, f"flow{k}_splishsplash")
+            os.makedirs(sout)
+            procs.append(("SPlisHSPlasH",) + start_timed(
+                splishsplash_command("dfsph", end, sout, max_error), sout, sph_env))
+        for code, proc, tfile in procs:
+            rc = proc.wait()
+            _, cpu = read_time(tfile)
+            if code == "hybridsph":
+                s = json.load(open(os.path.join(hout, "summary.json")))
+                c = s.get("counters", {}).get("dfsph_density_iterations", {})
+                r = {"time": s["time"], "steps": s["steps"], "cpu": cpu, "wall": s["wall_seconds"],
+                     "samples": hybridsph_densities(hout), "passes": c.get("mean"), "rc": rc,
+                     "removed": (s.get("removed") or {}).get("fluid", 0)}
+            else:
+                if rc != 0:
+                    print(f"SPlisHSPlasH failed (exit {rc})", file=sys.stderr)
+                    continue
+                r = json.load(open(os.path.join(sout, "result.json")))
+            rows.append(flow_row(code, label, r))
+    return rows
+
+
+def flow_table(rows):
+    out = ["| code | configuration | t reached [s] | steps | mean dt [ms] | density passes per step "
+           "(mean) | CPU s / sim s | wall s / sim s | avg density error | max density error | "
+           "fluid removed |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        reached = f"{r['T']:.4g}" + ("" if r["rc"] == 0 else f" (exit {r['rc']})")
+        passes = "-" if r["passes"] is None else f"{r['passes']:.2f}"
+        removed = "-" if r["removed"] is None else str(r["removed"])
+        out.append(f"| {r['code']} | {r['label']} | {reached} | {r['steps']} | {1e3 * r['dt']:.3g} | "
+                   f"{passes} | {r['cpu_per_sim']:.0f} | {r['wall_per_sim']:.0f} | "
+                   f"{100 * r['avg']:.4f} % | {100 * r['max']:.2f} % | {removed} |")
+    return "\n".join(out)
+
+
+def write_flow(args, rows, load_before, load_after):
+    def find(code, k):
+        return next((r for r in rows if r["code"] == code and r["label"] == FLOW_PAIRS[k][0]), None)
+    text = ["### DFSPH over the flow, side by side (scripts/bench.py --flow)", "",
+            f"`scripts/bench.py {' '.join(sys.argv[1:])}` — cases/dam_break_3d.yaml with DFSPH to "
+            f"t = {args.end} s (or as far as the run got), release build; hybridsph on 1 rank pinned "
+            "to core 1 (no mpirun), SPlisHSPlasH 2.19 (bench.py's scene, 1 thread) on core 0, each "
+            "pair started together, so that both carry the same machine load. CPU s: hybridsph the "
+            "process's user + sys (set-up and a snapshot every "
+            f"{sample_interval(args.end):g} s included), SPlisHSPlasH its stepping loop's process "
+            "time; wall s: each code's own loop. Density error as in the table above, sampled "
+            f"every {sample_interval(args.end):g} s. Machine load (1/5/15 min): "
+            f"{load_before[0]:.1f} / {load_before[1]:.1f} / {load_before[2]:.1f} before, "
+            f"{load_after[0]:.1f} / {load_after[1]:.1f} / {load_after[2]:.1f} after.", "",
+            flow_table(rows), ""]
+    lines = []
+    for k, (label, _, max_error) in enumerate(FLOW_PAIRS):
+        h, sp = find("hybridsph", k), find("SPlisHSPlasH", k)
+        if h and sp:
+            lines.append(f"- {label}: hybridsph / SPlisHSPlasH CPU per simulated second "
+                         f"**{h['cpu_per_sim'] / sp['cpu_per_sim']:.2f}** (target <= 0.5).")
+    base = find("SPlisHSPlasH", 0)
+    ok = [r for r in rows if r["code"] == "hybridsph" and r["avg"] <= 1e-3 and r["rc"] == 0]
+    if base and ok:
+        best = min(ok, key=lambda r: r["cpu_per_sim"])
+        lines.append(f"- The fastest hybridsph configuration at <= 0.1 % average density error "
+                     f"({best['label']}; {100 * best['avg']:.3f} %) against SPlisHSPlasH at its "
+                     f"default target ({100 * base['avg']:.3f} %): "
+                     f"**{best['cpu_per_sim'] / base['cpu_per_sim']:.2f}** (target <= 0.5); "
+                     f"{best['cpu_per_sim']:.0f} CPU s per simulated second against the issue's "
+                     "absolute 72 s.")
+    text += lines
+    text = "\n".join(text)
+    print(text)
+    if args.write:
+        write_doc(text, FLOW_BEGIN, FLOW_END)
+        print(f"wrote {DOC}")
+
+
+def write_doc(text, begin=BEGIN, end=END):
     doc = open(DOC).read() if os.path.exists(DOC) else ""
-    block = f"{BEGIN}\n{text.strip()}\n{END}\n"
-    if BEGIN in doc and END in doc:
-        doc = doc[:doc.index(BEGIN)] + block + doc[doc.index(END) + len(END) + 1:]
+    block = f"{begin}\n{text.strip()}\n{end}\n"
+    if begin in doc and end in doc:
+        doc = doc[:doc.index(begin)] + block + doc[doc.index(end) + len(end) + 1:]
     else:
         doc = doc.rstrip("\n") + "\n\n" + block
     open(DOC, "w").write(doc)
@@ -522,7 +675,8 @@ def write_doc(text):
 
 def main():
     if len(sys.argv) > 1 and sys.argv[1] == "--worker":
-        splishsplash_worker(sys.argv[2], float(sys.argv[3]), sys.argv[4])
+        splishsplash_worker(sys.argv[2], float(sys.argv[3]), sys.argv[4],
+                            float(sys.argv[5]) if len(sys.argv) > 5 else None)
         return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("end", type=float, nargs="?", help="simulated end time [s] (default 0.02, "
@@ -542,9 +696,12 @@ def main():
                     help="runs of each hybridsph method and rank count, interleaved; the fastest counts")
     ap.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
                     help="passed to every hybridsph run (repeatable)")
+    ap.add_argument("--flow", action="store_true",
+                    help="only DFSPH over the flow (END default 1.0): both codes at once, each on "
+                         "its own core, at each code's default target and at 0.1 %%")
     args = ap.parse_args()
     if args.end is None:
-        args.end = 0.005 if args.quick else 0.02
+        args.end = 1.0 if args.flow else 0.005 if args.quick else 0.02
     if args.ranks is None:
         args.ranks = "1" if args.quick else "1,2"
     if args.repeat < 1:
@@ -559,6 +716,13 @@ def main():
                OMP_NUM_THREADS="1")
     tmp = tempfile.mkdtemp(prefix="hybridsph_bench_")
     load_before = os.getloadavg()
+    if args.flow:
+        if args.no_splishsplash:
+            sys.exit("--flow compares with SPlisHSPlasH: pysplishsplash did not install")
+        rows = run_flow(args.end, tmp, env)
+        write_flow(args, rows, load_before, os.getloadavg())
+        shutil.rmtree(tmp, ignore_errors=True)
+        return
     results = []
     rank_counts = list(dict.fromkeys(int(r) for r in args.ranks.split(",")))
     for method in args.methods.split(","):
