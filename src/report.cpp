@@ -99,8 +99,11 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   // Momentum drift relative to mass times a reference speed (the sound speed for a gas).
   const double v_scale = std::max(r.resolved.v_ref, r.resolved.c0);
   const double p_scale = v_scale > 0 ? a.mass * v_scale : 1.0;
+  // Drifts of the budget that includes the fluid removed through open sides (as it was when
+  // removed): what the method conserves.
+  const Diagnostics& out = r.removed;
   double dp = 0.0;
-  for (int k = 0; k < 3; ++k) dp += std::pow(b.momentum[k] - a.momentum[k], 2);
+  for (int k = 0; k < 3; ++k) dp += std::pow(b.momentum[k] + out.momentum[k] - a.momentum[k], 2);
 
   // Keys in the order written (ordered_json); numbers that are not finite become null.
   using Json = nlohmann::ordered_json;
@@ -113,6 +116,11 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   j["ranks"] = r.ranks;
   j["decomposition"] = r.decomposition;
   j["particles"] = {{"fluid", r.n_fluid}, {"wall", r.n_wall}};
+  // Fluid that left through an open side (README, "Runs that fail"); fluid counts the rest.
+  j["removed"] = {{"fluid", r.n_fluid_removed},
+                  {"mass", out.mass},
+                  {"mass_share", a.mass > 0 ? out.mass / a.mass : 0.0},
+                  {"energy", out.total()}};
   j["steps"] = r.steps;
   j["time"] = r.time;
   j["wall_seconds"] = r.wall_seconds;
@@ -133,7 +141,7 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   j["load_imbalance"] = r.load_imbalance;
   // Peak resident set of all ranks together over the particles (fluid and wall): the figure
   // issue 8 bounds (docs/benchmarks.md); the lists' and particles' peaks of the busiest rank.
-  const double n_particles = static_cast<double>(r.n_fluid + r.n_wall);
+  const double n_particles = static_cast<double>(r.n_fluid + r.n_fluid_removed + r.n_wall);
   j["memory"] = {
       {"peak_rss_bytes_total", r.peak_rss_total},
       {"peak_rss_bytes_max_rank", r.peak_rss_max},
@@ -151,12 +159,13 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
                  {"potential", b.potential},
                  {"heat", b.heat},
                  {"total", b.total()},
+                 {"removed", out.total()},
                  {"initial_total", a.total()},
                  {"max_rise", r.max_energy_rise},
                  {"max_rise_time", r.max_energy_rise_time}};
-  j["drift"] = {{"mass", relative_drift(b.mass, a.mass, a.mass)},
+  j["drift"] = {{"mass", relative_drift(b.mass + out.mass, a.mass, a.mass)},
                 {"momentum", std::sqrt(dp) / p_scale},
-                {"energy", relative_drift(b.total(), a.total(), e_scale)}};
+                {"energy", relative_drift(b.total() + out.total(), a.total(), e_scale)}};
   j["resolved"] = {
       {"support", r.resolved.support}, {"expected_neighbours", r.resolved.expected_neighbours},
       {"c0", r.resolved.c0},           {"v_ref", r.resolved.v_ref},
@@ -186,7 +195,7 @@ void print_report(std::FILE* out, const RunReport& r) {
                r.timer_mean[k], r.wall_seconds > 0 ? 100.0 * r.timer_max[k] / r.wall_seconds : 0.0);
   fmt::print(out, "  communication {:.1f}% of wall time, load imbalance {:.3f} (max/mean)\n",
              100.0 * r.comm_share, r.load_imbalance);
-  const double n_particles = static_cast<double>(r.n_fluid + r.n_wall);
+  const double n_particles = static_cast<double>(r.n_fluid + r.n_fluid_removed + r.n_wall);
   fmt::print(out,
              "  peak memory {:.1f} MB over all ranks ({:.0f} bytes per particle); busiest rank: "
              "neighbour lists {:.1f} MB, particle arrays {:.1f} MB\n",
@@ -200,6 +209,13 @@ void print_report(std::FILE* out, const RunReport& r) {
                "  closest to a wall: {:.3g} dx from a face (t = {:.4g} s), {:.3g} dx from a "
                "wall particle\n",
                r.min_wall_distance, r.min_wall_time, r.min_wall_particle_distance);
+  if (r.n_fluid_removed > 0)
+    fmt::print(
+        out,
+        "  removed through open sides: {} fluid particle{}, {:.6g} kg ({:.3g} % of the fluid "
+        "mass), carrying {:.6g} J\n",
+        r.n_fluid_removed, r.n_fluid_removed > 1 ? "s" : "", r.removed.mass,
+        r.first.mass > 0 ? 100.0 * r.removed.mass / r.first.mass : 0.0, r.removed.total());
   fmt::print(out, "  max density error {:.3g} %; energy {:.6g} J -> {:.6g} J; mass {:.6g} kg\n",
              100.0 * r.max_density_error, r.first.total(), r.last.total(), r.last.mass);
 }

@@ -209,6 +209,13 @@ struct LoopState {
   Diagnostics last{};
   double next_checkpoint = 0.0;  ///< simulated time of the next checkpoint (checkpoint_interval)
   int checkpoints = 0;           ///< index of the next checkpoint file
+  /// Fluid removed through open sides (Simulation::remove_escaped()): how many particles, and
+  /// the mass, momentum, kinetic, gravity and heat energy they carried when removed.
+  std::int64_t removed = 0;
+  Diagnostics removed_budget{};
+  /// The watchdog found a fluid particle beyond an open side: the next step rebuilds the
+  /// lists (and so removes it) whatever the Verlet skin says.
+  bool rebuild_due = false;
 };
 
 template <int D>
@@ -368,6 +375,10 @@ class Simulation {
             post_integrate ? nullptr : &ctx.counters, counter_sums, counter_maxes);
         if (!st.first) st.first = diag;
         diverged = watchdog(diag, *st.first, worst);
+        // A fluid particle beyond an open side: the next step rebuilds the lists, which
+        // removes it (remove_escaped()).
+        if (worst > 0 && static_cast<long long>(worst) / kIdRange == kEscaped)
+          st.rebuild_due = true;
       });
       if (!diverged.empty()) {
         if (rank_ == 0)
@@ -384,8 +395,9 @@ class Simulation {
       }
       st.min_wall_particle_distance =
           std::min(st.min_wall_particle_distance, diag.min_wall_particle_distance);
-      if (diag.total() - st.first->total() > st.max_energy_rise) {
-        st.max_energy_rise = diag.total() - st.first->total();
+      const double budget = diag.total() + st.removed_budget.total();  // with what left
+      if (budget - st.first->total() > st.max_energy_rise) {
+        st.max_energy_rise = budget - st.first->total();
         st.max_energy_rise_time = st.time;
       }
       st.last = diag;
@@ -605,13 +617,19 @@ class Simulation {
     state["last"] = to_json(st.last);
     state["rebalances"] = rebalances_;
     state["skin"] = exact(skin_);
+    state["removed"] = st.removed;
+    state["removed_budget"] = to_json(st.removed_budget);
+    state["rebuild_due"] = st.rebuild_due;
     nlohmann::json& counters = state["counters"] = nlohmann::json::object();
     for (const auto& [name, series] : counters_.series())
       counters[name] = {
           {"total", exact(series.total)}, {"max", exact(series.max)}, {"steps", series.steps}};
     nlohmann::json& snapshots = state["snapshots"] = nlohmann::json::array();
     for (const auto& info : snapshots_)
-      snapshots.push_back({{"index", info.index}, {"time", exact(info.time)}, {"step", info.step}});
+      snapshots.push_back({{"index", info.index},
+                           {"time", exact(info.time)},
+                           {"step", info.step},
+                           {"fluid", info.fluid_count}});
     nlohmann::json& phases = state["phases"] = nlohmann::json::array();
     for (const auto& phase : phases_) {
       nlohmann::json values = nlohmann::json::object();
@@ -709,15 +727,23 @@ class Simulation {
       rebalances_ = static_cast<int>(json_int(state.at("rebalances")));
       // The lists' reuse schedule depends on the skin: the interrupted run's, not --skin.
       skin_ = exact(state.at("skin"));
+      if (state.contains("removed")) {  // checkpoints from before the removal: absent
+        st.removed = json_int(state.at("removed"));
+        st.removed_budget = diagnostics_of(state.at("removed_budget"));
+        st.rebuild_due = state.at("rebuild_due").get<bool>();
+        resolved_.n_fluid -= st.removed;  // the checkpoint's fluid rows
+      }
       std::map<std::string, StepCounters::Series> series;
       for (const auto& [name, value] : state.at("counters").items())
         series[name] = StepCounters::Series{exact(value.at("total")), exact(value.at("max")),
                                             json_int(value.at("steps"))};
       counters_.restore(std::move(series));
-      for (const auto& entry : state.at("snapshots"))
+      for (const auto& entry : state.at("snapshots")) {
         snapshots_.push_back({static_cast<int>(json_int(entry.at("index"))),
                               exact(entry.at("time")), json_int(entry.at("step")), D,
                               run_attributes(case_, resolved_)});
+        if (entry.contains("fluid")) snapshots_.back().fluid_count = json_int(entry.at("fluid"));
+      }
       const auto& phases = state.at("phases");
       if (phases.size() != phases_.size())
         throw refuse("its phases differ from the case's (another build or case)");
@@ -864,7 +890,7 @@ class Simulation {
 
   // The watchdog's per-particle triggers, in this order of priority, as keys code * 2^40 + id
   // (exact in a double, and the smallest one names the first trigger of the lowest id).
-  enum WatchCode : long long { kNonFinite = 1, kOutside = 2, kTooFast = 3 };
+  enum WatchCode : long long { kNonFinite = 1, kOutside = 2, kTooFast = 3, kEscaped = 4 };
   static constexpr long long kIdRange = 1LL << 40;
 
   /// A speed no particle of a healthy run reaches (Resolved::speed_bound, from the method).
@@ -907,10 +933,30 @@ class Simulation {
     return {face / dx, std::sqrt(near2) / dx};
   }
 
+  /// Whether x lies beyond the plane of an open face of the domain box: a side with no wall on
+  /// a non-periodic axis (the top of an open tank). A particle outside the watchdog's margin
+  /// there left through that side (or over a wall's top), not through a wall. `side`, if not
+  /// null, gets the first such face (2 * axis + 0 for low, + 1 for high).
+  bool beyond_open_face(const Vec<D>& x, int* side = nullptr) const {
+    for (int k = 0; k < D; ++k) {
+      if (case_.periodic[k]) continue;
+      for (int s = 0; s < 2; ++s) {
+        if (case_.walls.sides[2 * k + s]) continue;
+        if (s == 0 ? x[k] < grid_.lo()[k] : x[k] > grid_.hi()[k]) {
+          if (side) *side = 2 * k + s;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
   /// 0 for a healthy local fluid particle, else its watchdog key: a non-finite position,
   /// velocity or acceleration; outside the domain by more than the wall thickness plus one
-  /// support radius plus a quarter of the domain (watch_margin_), on a non-periodic axis; faster
-  /// than speed_limit().
+  /// support radius plus a quarter of the domain (watch_margin_), on a non-periodic axis, and
+  /// not beyond an open face (it went through a wall); faster than speed_limit(); outside
+  /// beyond an open face (kEscaped: not an error, removed at the next list build,
+  /// remove_escaped()). The fatal codes are smaller, so they win the reduction.
   double watchdog_key(std::size_t i) const {
     if (particles_.kind[i] != Kind::Fluid) return 0.0;
     const Vec<D>& x = particles_.x[i];
@@ -918,13 +964,19 @@ class Simulation {
     if (!x.allFinite() || !particles_.v[i].allFinite() || !particles_.a[i].allFinite()) {
       code = kNonFinite;
     } else {
+      bool outside = false;
       for (int k = 0; k < D; ++k)
         if (!case_.periodic[k] &&
             (x[k] < grid_.lo()[k] - watch_margin_[k] || x[k] > grid_.hi()[k] + watch_margin_[k]))
-          code = kOutside;
+          outside = true;
+      const bool open = outside && beyond_open_face(x);
       const double v_limit = speed_limit();
-      if (code == 0 && v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
+      if (outside && !open)
+        code = kOutside;
+      else if (v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
         code = kTooFast;
+      else if (open)
+        code = kEscaped;
     }
     return code == 0 ? 0.0 : static_cast<double>(code * kIdRange + particles_.id[i]);
   }
@@ -935,7 +987,7 @@ class Simulation {
   /// budget grown past its start by more than the larger of the initial kinetic energy plus
   /// M v_ref^2 / 2 and |E(0)| (physical runs lose energy to viscosity or book it as heat).
   std::string watchdog(const Diagnostics& d, const Diagnostics& first, double worst) const {
-    if (worst > 0) {
+    if (worst > 0 && static_cast<long long>(worst) / kIdRange != kEscaped) {
       const auto key = static_cast<long long>(worst);
       const long long code = key / kIdRange, id = key % kIdRange;
       // The particle's position and speed, from the rank that holds it.
@@ -948,7 +1000,7 @@ class Simulation {
       MPI_Allreduce(MPI_IN_PLACE, where.data(), 4, MPI_DOUBLE, MPI_SUM, comm_);
       char buf[400];
       const char* what = code == kNonFinite ? "a non-finite position, velocity or acceleration"
-                         : code == kOutside ? "it left the domain"
+                         : code == kOutside ? "it left the domain through a wall"
                                             : "its speed exceeds the watchdog's bound";
       std::snprintf(buf, sizeof buf,
                     "fluid particle %lld: %s (position (%.4g, %.4g, %.4g) m, speed %.4g m/s; "
@@ -956,7 +1008,8 @@ class Simulation {
                     id, what, where[0], where[1], where[2], where[3], speed_limit());
       return buf;
     }
-    const double e0 = first.total(), e = d.total();
+    // The fluid removed through open sides took its energy with it (remove_escaped()).
+    const double e0 = first.total(), e = d.total() + state_.removed_budget.total();
     const double fluid_mass = resolved_.fluid_mass;
     const double scale = std::max(
         first.kinetic + 0.5 * fluid_mass * resolved_.v_ref * resolved_.v_ref, std::abs(e0));
@@ -981,7 +1034,7 @@ class Simulation {
   /// Whether the lists built at the last rebuild still hold every pair within the support,
   /// given the largest displacement since that build over all ranks (StepMaxima::moved).
   bool lists_valid(std::int64_t step, double moved) const {
-    if (step == 0 || skin_ <= 0.0) return false;
+    if (step == 0 || skin_ <= 0.0 || state_.rebuild_due) return false;
     return 2.0 * moved <= skin_;
   }
 
@@ -1072,6 +1125,7 @@ class Simulation {
           rebalance();
           next_balance_ = step + kBalanceInterval;
         }
+        remove_escaped(step);
         halo_->migrate(particles_);
         if (step >= next_sort_) {
           sort_by_cell();
@@ -1091,6 +1145,102 @@ class Simulation {
     });
     pairs_ += static_cast<double>(neighbours_.total_pairs());
     track_memory();
+  }
+
+  /// Removes the fluid particles that left the domain through an open side (watchdog_key()
+  /// kEscaped: beyond the margin and beyond an open face, finite and within the speed bound),
+  /// at a list rebuild, before migration: the one point of a step where particles leave. The
+  /// decision reads only each particle's own state, so every rank count removes the same
+  /// particles on the same step. The removed records are gathered on every rank and booked in
+  /// id order (LoopState::removed_budget); the remaining fluid ids are renumbered to stay
+  /// 0 .. n - 1 (the rows of the snapshots and checkpoints; order kept, so every order that
+  /// breaks ties by id is unchanged); rank 0 prints one line. Collective.
+  void remove_escaped(std::int64_t step) {
+    LoopState& st = state_;
+    st.rebuild_due = false;
+    particles_.drop_ghosts();
+    constexpr int kRecord = 10;  // id, side, mass, heat, x[3], v[3]
+    std::vector<double> mine;
+    for (std::size_t i = 0; i < particles_.n_local;) {
+      if (particles_.kind[i] != Kind::Fluid ||
+          static_cast<long long>(watchdog_key(i)) / kIdRange != kEscaped) {
+        ++i;
+        continue;
+      }
+      int side = 0;
+      beyond_open_face(particles_.x[i], &side);
+      const auto x3 = to3<D>(particles_.x[i]), v3 = to3<D>(particles_.v[i]);
+      mine.insert(mine.end(),
+                  {static_cast<double>(particles_.id[i]), static_cast<double>(side),
+                   particles_.m[i], particles_.has(Field::Energy) ? particles_.u[i] : 0.0, x3[0],
+                   x3[1], x3[2], v3[0], v3[1], v3[2]});
+      particles_.erase_local_swap(i);  // i now holds the former last particle
+    }
+    int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(nranks_)), displs(counts.size());
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+    int total = 0;
+    for (int r = 0; r < nranks_; ++r) {
+      displs[r] = total;
+      total += counts[r];
+    }
+    if (total == 0) return;
+    std::vector<double> all(static_cast<std::size_t>(total));
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                   MPI_DOUBLE, comm_);
+    const std::size_t n = all.size() / kRecord;
+    std::vector<const double*> rec(n);
+    for (std::size_t k = 0; k < n; ++k) rec[k] = all.data() + k * kRecord;
+    std::sort(rec.begin(), rec.end(), [](const double* a, const double* b) { return a[0] < b[0]; });
+    std::vector<std::int64_t> ids(n);
+    const Vec<D> g = case_.effects.gravity ? from3<D>(*case_.effects.gravity) : Vec<D>::Zero();
+    double mass = 0.0;
+    std::array<int, 6> per_side{};
+    Diagnostics& b = st.removed_budget;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double* r = rec[k];
+      ids[k] = static_cast<std::int64_t>(r[0]);
+      ++per_side[static_cast<std::size_t>(r[1])];
+      const double m = r[2];
+      Vec<D> x, v;
+      for (int j = 0; j < D; ++j) {
+        x[j] = r[4 + j];
+        v[j] = r[7 + j];
+      }
+      mass += m;
+      b.mass += m;
+      for (int j = 0; j < D; ++j) b.momentum[j] += m * v[j];
+      b.kinetic += 0.5 * m * v.squaredNorm();
+      b.gravity -= m * g.dot(x);
+      b.heat += m * r[3];
+    }
+    for (std::size_t i = 0; i < particles_.n_local; ++i)
+      if (particles_.kind[i] == Kind::Fluid)
+        particles_.id[i] -=
+            std::lower_bound(ids.begin(), ids.end(), particles_.id[i]) - ids.begin();
+    st.removed += static_cast<std::int64_t>(n);
+    resolved_.n_fluid -= static_cast<std::int64_t>(n);  // the snapshots' and checkpoints' rows
+    if (rank_ != 0 || !options_.progress) return;
+    static constexpr std::array<const char*, 6> kSides{"x-", "x+", "y-", "y+", "z-", "z+"};
+    std::string sides;  // "y+", or "y+: 3, x+: 1" when they left through several
+    const auto n_sides =
+        std::count_if(per_side.begin(), per_side.end(), [](int c) { return c > 0; });
+    for (std::size_t k = 0; k < per_side.size(); ++k)
+      if (per_side[k] > 0)
+        sides += n_sides == 1
+                     ? std::string(kSides[k])
+                     : fmt::format("{}{}: {}", sides.empty() ? "" : ", ", kSides[k], per_side[k]);
+    const double* first = rec.front();
+    std::array<double, 3> v0{first[7], first[8], first[9]};
+    std::printf(
+        "  step %8lld  t %.4f s: removed %zu fluid particle%s (%.4g kg) that left through the "
+        "open side%s %s, %sid %lld at (%.4g, %.4g, %.4g) m, %.3g m/s; removed so far: %lld, "
+        "%.4g kg = %.3g %% of the fluid mass\n",
+        static_cast<long long>(step), st.time, n, n > 1 ? "s" : "", mass, n_sides > 1 ? "s" : "",
+        sides.c_str(), n > 1 ? "e.g. " : "", static_cast<long long>(first[0]), first[4], first[5],
+        first[6], std::sqrt(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]),
+        static_cast<long long>(st.removed), b.mass, 100.0 * b.mass / resolved_.fluid_mass);
+    std::fflush(stdout);
   }
 
   /// After a list build, at the build's positions: the counts publish_balance() reports and
@@ -1371,6 +1521,7 @@ class Simulation {
                         case_.walls.any() ? std::optional(resolved_.n_wall) : std::nullopt);
     SnapshotInfo info{static_cast<int>(snapshots_.size()), time, step, D,
                       run_attributes(case_, resolved_)};
+    info.fluid_count = resolved_.n_fluid;  // series.xmf: each snapshot's rows (removals)
     write_snapshot(comm_, options_.output_dir, info, groups);
     snapshots_.push_back(info);
     if (rank_ == 0) write_series(options_.output_dir, snapshots_, groups);
@@ -1413,10 +1564,14 @@ class Simulation {
     r.steps = steps;
     r.time = time;
     r.wall_seconds = wall;
-    r.n_fluid = resolved_.n_fluid;
+    r.n_fluid = resolved_.n_fluid;  // at the end: removed fluid is not counted
+    r.n_fluid_removed = state_.removed;
+    r.removed = state_.removed_budget;
     r.n_wall = resolved_.n_wall;
     r.particle_steps_per_second =
-        wall > 0 ? static_cast<double>(resolved_.n_fluid + resolved_.n_wall) * steps / wall : 0;
+        wall > 0 ? static_cast<double>(resolved_.n_fluid + state_.removed + resolved_.n_wall) *
+                       static_cast<double>(steps) / wall
+                 : 0;
     r.decomposition = decomposition_.description();
     for (const auto& phase : phases_) r.phases.push_back(phase->name());
     r.timer_names = timers_.names();

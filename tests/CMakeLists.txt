@@ -54,7 +54,7 @@ foreach(src ${MPI_SOURCES})
 endforeach()
 
 # Script-driven tests (the binary as a user runs it). Each folder registers its own.
-foreach(dir cli paraview physics slow liquid convergence stability)
+foreach(dir cli paraview physics slow liquid convergence stability escape)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -166,8 +166,12 @@ void write_series(const std::filesystem::path& dir, const std::vector<SnapshotIn
   std::ostringstream series;
   series << kXdmfHeader
          << "    <Grid Name=\"fluid\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (const auto& info : snapshots)
-    write_grid(series, snapshot_stem(info.index) + ".h5", *fluid, info.time, "      ");
+  for (const auto& info : snapshots) {
+    SnapshotGroup rows{
+        fluid->name, info.fluid_count >= 0 ? info.fluid_count : fluid->global_count, {}, {}};
+    for (const auto& field : fluid->fields) rows.fields.push_back({field.name, field.ncomp, {}});
+    write_grid(series, snapshot_stem(info.index) + ".h5", rows, info.time, "      ");
+  }
   series << "    </Grid>\n" << kXdmfFooter;
   write_text_atomically(dir / "series.xmf", series.str());
 

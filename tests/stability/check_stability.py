@@ -3,7 +3,10 @@
 
 Runs one hard case with one method as a user runs it (mpiexec -n RANKS hybridsph CASE --set ...)
 and checks, from summary.json:
-  finite     the run completed (the watchdog finds no non-finite value, no escaped particle);
+  finite     the run completed (the watchdog finds no non-finite value, no escaped particle)
+             and removed no fluid through an open side (summary.json "removed": a splash that
+             leaves the box is removed and the run goes on, but these domains are tall enough
+             that none should);
   contained  walls.min_wall_distance, the smallest signed distance of any fluid particle to a
              walled face of the domain over every step, in dx (src/simulation.cpp,
              Simulation::wall_gap), is at least --min-gap;
@@ -70,6 +73,11 @@ def main():
     ok = True
     if j["status"] != "completed":
         print(f"FAIL finite: the run {j['status']}: {j.get('status_reason', '')}")
+        ok = False
+    removed = j.get("removed", {}).get("fluid", 0)
+    if removed:
+        print(f"FAIL finite: {removed} fluid particles left through an open side and were "
+              f"removed ({100 * j['removed']['mass_share']:.3g} % of the fluid mass)")
         ok = False
     if not gap >= a.min_gap:
         print(f"FAIL contained: min face distance {gap:.4g} dx < {a.min_gap} dx")

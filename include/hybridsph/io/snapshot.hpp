@@ -62,6 +62,9 @@ struct SnapshotInfo {
   /// Further attributes of "/" (names other than time, step and dimension, each once), the
   /// same on every rank.
   std::vector<SnapshotAttribute> attributes = {};
+  /// The rows of its fluid group, for series.xmf (fluid removed through an open side changes
+  /// them between snapshots); -1: those of the groups write_series() is given.
+  std::int64_t fluid_count = -1;
 };
 
 /// Writes DIR/snapshot_NNNNN.h5 and DIR/snapshot_NNNNN.xmf. Collective over `comm`. The HDF5

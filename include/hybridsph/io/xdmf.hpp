@@ -25,8 +25,9 @@ void write_text_atomically(const std::filesystem::path& file, const std::string&
 
 /// Writes DIR/series.xmf, a temporal collection of the fluid of every snapshot written so far
 /// (and DIR/walls.xmf for the wall group, when there is one). Call on rank 0 only. The layout
-/// (fields and particle count) of every snapshot is taken from `groups_of_last`: the particle
-/// set is assumed fixed over a run. Without a wall group, a stale DIR/walls.xmf is removed.
+/// (fields) of every snapshot is taken from `groups_of_last`, its fluid particle count from its
+/// SnapshotInfo::fluid_count (fluid removed through an open side changes it), or when that is
+/// -1 from `groups_of_last`. Without a wall group, a stale DIR/walls.xmf is removed.
 void write_series(const std::filesystem::path& dir, const std::vector<SnapshotInfo>& snapshots,
                   const std::vector<SnapshotGroup>& groups_of_last);
 

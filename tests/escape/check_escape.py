@@ -1,0 +1,252 @@
+#!/usr/bin/python3
+"""Fluid that leaves the domain (README, "Runs that fail"): removed through an open side, the
+run stopped through a wall. Runs the real binary under MPI.
+
+  removed    shot_top_2d.yaml on 1 and on N ranks: exit status 0; one progress line
+             "removed 1 fluid particle ... open side y+"; summary.json "removed" holds the
+             particle and its initial mass (from the first snapshot: the thrown particle is the
+             first block's, id 0, so the others' ids shift by one), its "particles" the fluid left, the mass
+             drift of the booked budget (domain + removed) is at rounding level; every
+             snapshot's fluid rows equal the count its .xmf and series.xmf announce, ids are
+             0 .. n - 1, the first snapshot holds the particle and the last does not; the 1-
+             and N-rank snapshots are bitwise equal (every dataset but rank).
+  restart    the same on 1 rank with a checkpoint before (t ~ 0.03 s) and one after
+             (t ~ 0.06 s) the removal (t ~ 0.037 s); each continued on N ranks (--restart in a
+             copy of the folder) ends in a final snapshot bitwise equal to the uninterrupted
+             run's, with the same summary "removed".
+  wall       shot_wall_2d.yaml: the particle jumps the walled top: exit status 3, one
+             "error: the run diverged" line saying "it left the domain through a wall",
+             summary.json "status": "diverged".
+
+Usage: check_escape.py --binary PATH --cases DIR [--ranks N] [-- MPIEXEC [ARGS...]]
+"""
+import argparse
+import glob
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+MPI_ENV = {
+    "OMPI_ALLOW_RUN_AS_ROOT": "1",
+    "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+    "OMPI_MCA_rmaps_base_oversubscribe": "1",
+}
+
+
+class Checker:
+    def __init__(self, mpiexec, binary):
+        self.mpiexec, self.binary = mpiexec, binary
+        self.failed = []
+
+    def run(self, ranks, args):
+        cmd = self.mpiexec + ["-n", str(ranks), self.binary] + args
+        proc = subprocess.run(cmd, env=dict(os.environ, **MPI_ENV), capture_output=True,
+                              text=True, timeout=300)
+        proc.cmd = " ".join(cmd)
+        return proc
+
+    def check(self, name, problems, proc=None):
+        if problems and proc is not None:
+            problems += ["command: " + proc.cmd, f"exit status {proc.returncode}",
+                         "stdout:\n" + proc.stdout[-3000:], "stderr:\n" + proc.stderr[-3000:]]
+        print(f"{'FAIL' if problems else 'ok  '}  {name}", flush=True)
+        for p in problems:
+            print("      " + p.replace("\n", "\n      "))
+        if problems:
+            self.failed.append(name)
+
+
+def snapshots(out):
+    return sorted(glob.glob(os.path.join(out, "snapshot_*.h5")))
+
+
+def xmf_counts(text):
+    """The particle counts of the grids of an .xmf file, in order (Topology NumberOfElements)."""
+    return [int(n) for n in re.findall(r'TopologyType="Polyvertex" NumberOfElements="(\d+)"', text)]
+
+
+def check_layout(out, problems):
+    """Each snapshot's fluid rows against its .xmf, series.xmf and its ids; returns the counts."""
+    files = snapshots(out)
+    with open(os.path.join(out, "series.xmf")) as f:
+        series = xmf_counts(f.read())
+    if len(series) != len(files):
+        problems.append(f"series.xmf has {len(series)} grids for {len(files)} snapshots")
+    counts = []
+    for k, name in enumerate(files):
+        with h5py.File(name, "r") as h:
+            rows = h["fluid/position"].shape[0]
+            ids = h["fluid/id"][:]
+            for ds in h["fluid"]:
+                if h["fluid"][ds].shape[0] != rows:
+                    problems.append(f"{name}: fluid/{ds} has {h['fluid'][ds].shape[0]} rows, "
+                                    f"position {rows}")
+            if int(h.attrs["n_fluid"]) != rows:
+                problems.append(f"{name}: attribute n_fluid {h.attrs['n_fluid']}, rows {rows}")
+        if not np.array_equal(ids, np.arange(rows)):
+            problems.append(f"{name}: fluid ids are not 0 .. {rows - 1}")
+        with open(name[:-3] + ".xmf") as f:
+            own = xmf_counts(f.read())
+        if not own or own[0] != rows:
+            problems.append(f"{name[:-3]}.xmf announces {own[:1]} fluid particles, the file "
+                            f"holds {rows}")
+        if k < len(series) and series[k] != rows:
+            problems.append(f"series.xmf announces {series[k]} fluid particles for {name}, "
+                            f"the file holds {rows}")
+        counts.append(rows)
+    return counts
+
+
+def same_files(a, b, problems, what):
+    """Every dataset but rank (the writer's rank) and every root attribute bitwise equal."""
+    with h5py.File(a, "r") as ha, h5py.File(b, "r") as hb:
+        for group in ("fluid", "wall"):
+            if (group in ha) != (group in hb):
+                problems.append(f"{what}: group {group} in one file only")
+                continue
+            if group not in ha:
+                continue
+            for ds in ha[group]:
+                if ds == "rank":
+                    continue
+                x, y = ha[group][ds][:], hb[group][ds][:]
+                if x.shape != y.shape or x.tobytes() != y.tobytes():
+                    problems.append(f"{what}: {group}/{ds} differs ({os.path.basename(a)}: "
+                                    f"shape {x.shape}, {os.path.basename(b)}: shape {y.shape})")
+        for key in ("time", "step"):
+            if ha.attrs[key] != hb.attrs[key]:
+                problems.append(f"{what}: {key} {ha.attrs[key]} vs {hb.attrs[key]}")
+
+
+def check_removed(c, cases, ranks, scratch):
+    case = os.path.join(cases, "shot_top_2d.yaml")
+    outs = {}
+    for n in (1, ranks):
+        out = os.path.join(scratch, f"top_np{n}")
+        proc = c.run(n, [case, "--output", out])
+        problems = []
+        if proc.returncode != 0:
+            problems.append(f"exit status {proc.returncode}, expected 0")
+        lines = [l for l in proc.stdout.splitlines() if "removed 1 fluid particle" in l]
+        if len(lines) != 1 or "open side y+" not in lines[0]:
+            problems.append(f"expected one progress line 'removed 1 fluid particle ... open "
+                            f"side y+', found {lines}")
+        if "removed through open sides: 1 fluid particle" not in proc.stdout:
+            problems.append("the summary lacks 'removed through open sides: 1 fluid particle'")
+        if not problems:
+            counts = check_layout(out, problems)
+            with open(os.path.join(out, "summary.json")) as f:
+                s = json.load(f)
+            with h5py.File(snapshots(out)[0], "r") as h:
+                mass0 = h["fluid/mass"][:]  # the case writes the mass column
+                first_rows = h["fluid/position"].shape[0]
+            if s["status"] != "completed":
+                problems.append(f"status {s['status']!r}")
+            if s["removed"]["fluid"] != 1:
+                problems.append(f"summary removed.fluid {s['removed']['fluid']}, expected 1")
+            if s["particles"]["fluid"] != first_rows - 1:
+                problems.append(f"summary particles.fluid {s['particles']['fluid']}, expected "
+                                f"{first_rows - 1} (the first snapshot's {first_rows} less 1)")
+            if s["removed"]["mass"] != mass0[0]:
+                problems.append(f"removed mass {s['removed']['mass']!r}, the thrown particle's "
+                                f"{mass0[0]!r}")
+            if abs(s["drift"]["mass"]) > 1e-12:
+                problems.append(f"mass drift of the booked budget {s['drift']['mass']}")
+            if counts[0] != first_rows or counts[-1] != first_rows - 1:
+                problems.append(f"fluid rows per snapshot {counts}: expected {first_rows} first "
+                                f"and {first_rows - 1} last")
+            print(f"      np{n}: fluid rows per snapshot {counts}; removed "
+                  f"{s['removed']['fluid']} particle, {s['removed']['mass']:.6g} kg "
+                  f"({100 * s['removed']['mass_share']:.3g} %), {s['removed']['energy']:.6g} J; "
+                  f"{lines[0].strip()}")
+        c.check(f"removed (np{n})", problems, proc)
+        outs[n] = out
+    problems = []
+    a, b = snapshots(outs[1]), snapshots(outs[ranks])
+    if len(a) != len(b):
+        problems.append(f"{len(a)} snapshots on 1 rank, {len(b)} on {ranks}")
+    for x, y in zip(a, b):
+        same_files(x, y, problems, f"1 vs {ranks} ranks, {os.path.basename(x)}")
+    c.check(f"removed: 1 and {ranks} ranks bitwise equal ({len(a)} snapshots)", problems)
+
+
+def check_restart(c, cases, ranks, scratch):
+    case = os.path.join(cases, "shot_top_2d.yaml")
+    out = os.path.join(scratch, "ckpt")
+    proc = c.run(1, [case, "--output", out, "--quiet", "--set", "output.checkpoint_interval=0.03"])
+    problems = []
+    if proc.returncode != 0:
+        problems.append(f"exit status {proc.returncode}")
+    checkpoints = sorted(glob.glob(os.path.join(out, "checkpoint_*.h5")))
+    if len(checkpoints) != 2:
+        problems.append(f"checkpoints {checkpoints}, expected 2 (t ~ 0.03 s and 0.06 s)")
+    c.check("restart: the run with checkpoints", problems, proc)
+    if problems:
+        return
+    with open(os.path.join(out, "summary.json")) as f:
+        removed = json.load(f)["removed"]
+    final = snapshots(out)[-1]
+    for ckpt in checkpoints:
+        with h5py.File(ckpt, "r") as h:
+            rows, t = h["fluid/position"].shape[0], float(h.attrs["time"])
+        copy = os.path.join(scratch, "restart_" + os.path.basename(ckpt)[:-3])
+        shutil.copytree(out, copy)
+        proc = c.run(ranks, ["--restart", os.path.join(copy, os.path.basename(ckpt)), "--quiet"])
+        problems = []
+        if proc.returncode != 0:
+            problems.append(f"exit status {proc.returncode}")
+        else:
+            check_layout(copy, problems)
+            same_files(final, snapshots(copy)[-1], problems, "final snapshot")
+            with open(os.path.join(copy, "summary.json")) as f:
+                again = json.load(f)["removed"]
+            if again != removed:
+                problems.append(f"summary removed {again}, uninterrupted {removed}")
+        c.check(f"restart from {os.path.basename(ckpt)} (t = {t:.4g} s, {rows} fluid rows) on "
+                f"{ranks} ranks: final snapshot bitwise the uninterrupted run's", problems, proc)
+
+
+def check_wall(c, cases, ranks):
+    out = tempfile.mkdtemp(prefix="hybridsph_escape_wall_")
+    proc = c.run(ranks, [os.path.join(cases, "shot_wall_2d.yaml"), "--output", out, "--quiet",
+                         "--overwrite"])
+    problems = []
+    if proc.returncode != 3:
+        problems.append(f"exit status {proc.returncode}, expected 3")
+    errors = [l for l in proc.stderr.splitlines() if l.startswith("error: ")]
+    if len(errors) != 1 or not errors[0].startswith("error: the run diverged at step ") or \
+            "it left the domain through a wall" not in errors[0]:
+        problems.append(f"expected one 'error: the run diverged ... it left the domain through "
+                        f"a wall' line, found {errors}")
+    summary = os.path.join(out, "summary.json")
+    if not os.path.exists(summary) or json.load(open(summary)).get("status") != "diverged":
+        problems.append("summary.json status is not 'diverged'")
+    c.check(f"wall: through a walled side the run stops (np{ranks})", problems, proc)
+    shutil.rmtree(out, ignore_errors=True)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--binary", required=True)
+    ap.add_argument("--cases", required=True)
+    ap.add_argument("--ranks", type=int, default=2)
+    ap.add_argument("mpiexec", nargs="*")
+    a = ap.parse_args()
+    c = Checker(a.mpiexec or ["mpiexec", "--oversubscribe"], a.binary)
+    with tempfile.TemporaryDirectory(prefix="hybridsph_escape_") as scratch:
+        check_removed(c, a.cases, a.ranks, scratch)
+        check_restart(c, a.cases, a.ranks, scratch)
+        check_wall(c, a.cases, a.ranks)
+    if c.failed:
+        sys.exit(f"FAILED: {', '.join(c.failed)}")
+
+
+if __name__ == "__main__":
+    main()
