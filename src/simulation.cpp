@@ -247,7 +247,8 @@ class Simulation {
                     "no speed of sound can be derived (no gravity, no initial velocity)",
                     "method.c0 > 0 or time.dt");
     // A splash may rise out of an open tank: only a particle beyond the walls plus a support
-    // radius plus a quarter of the domain's extent on that axis has escaped.
+    // radius plus a quarter of the domain's extent on that axis has escaped: through an open
+    // side it is removed (remove_escaped()), next to a wall the watchdog stops the run.
     for (int k = 0; k < D; ++k)
       watch_margin_[k] = resolved_.support + (c.walls.any() ? wall_layers(c) * c.dx : 0.0) +
                          0.25 * (c.domain.hi[k] - c.domain.lo[k]);
