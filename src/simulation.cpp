@@ -477,6 +477,7 @@ class Simulation {
       }
     }
     MPI_Pcontrol(0);
+    if (rank_ == 0 && options_.progress) print_removals();  // those not reported yet
     const double wall = MPI_Wtime() - wall0;
     RunReport report = make_report(st.step, st.time, wall, *st.first, st.max_density_error);
     report.status = status_;
@@ -1222,26 +1223,64 @@ class Simulation {
     st.removed += static_cast<std::int64_t>(n);
     resolved_.n_fluid -= static_cast<std::int64_t>(n);  // the snapshots' and checkpoints' rows
     if (rank_ != 0 || !options_.progress) return;
+    RemovalLine& line = removal_line_;
+    if (line.count == 0) {
+      line.first_step = step;
+      line.first_time = st.time;
+      const double* r = rec.front();
+      line.example = {r[0], r[4], r[5], r[6], std::sqrt(r[7] * r[7] + r[8] * r[8] + r[9] * r[9])};
+    }
+    line.count += static_cast<std::int64_t>(n);
+    line.mass += mass;
+    for (std::size_t k = 0; k < per_side.size(); ++k) line.per_side[k] += per_side[k];
+    line.step = step;
+    line.time = st.time;
+    // The first removal at once, then at most one line a second (a splash may shed particles
+    // every step), like the progress lines; what is left is printed at the end of the run.
+    const double now = MPI_Wtime();
+    if (last_removal_line_ < 0 || now - last_removal_line_ >= 1.0) {
+      last_removal_line_ = now;
+      print_removals();
+    }
+  }
+
+  /// What print_removals() reports: the removals since the last such line (rank 0).
+  struct RemovalLine {
+    std::int64_t count = 0, first_step = 0, step = 0;
+    double mass = 0.0, first_time = 0.0, time = 0.0;
+    std::array<std::int64_t, 6> per_side{};
+    std::array<double, 5> example{};  ///< the first one's id, position and speed
+  };
+
+  /// One progress line on the removals since the last one (rank 0; nothing if none).
+  void print_removals() {
+    RemovalLine& line = removal_line_;
+    if (line.count == 0) return;
     static constexpr std::array<const char*, 6> kSides{"x-", "x+", "y-", "y+", "z-", "z+"};
     std::string sides;  // "y+", or "y+: 3, x+: 1" when they left through several
-    const auto n_sides =
-        std::count_if(per_side.begin(), per_side.end(), [](int c) { return c > 0; });
-    for (std::size_t k = 0; k < per_side.size(); ++k)
-      if (per_side[k] > 0)
-        sides += n_sides == 1
-                     ? std::string(kSides[k])
-                     : fmt::format("{}{}: {}", sides.empty() ? "" : ", ", kSides[k], per_side[k]);
-    const double* first = rec.front();
-    std::array<double, 3> v0{first[7], first[8], first[9]};
+    const auto n_sides = std::count_if(line.per_side.begin(), line.per_side.end(),
+                                       [](std::int64_t c) { return c > 0; });
+    for (std::size_t k = 0; k < line.per_side.size(); ++k)
+      if (line.per_side[k] > 0)
+        sides += n_sides == 1 ? std::string(kSides[k])
+                              : fmt::format("{}{}: {}", sides.empty() ? "" : ", ", kSides[k],
+                                            line.per_side[k]);
+    const std::string since =
+        line.first_step == line.step
+            ? std::string()
+            : fmt::format(" since step {} (t {:.4f} s)", line.first_step, line.first_time);
+    const auto& e = line.example;
+    const Diagnostics& b = state_.removed_budget;
     std::printf(
-        "  step %8lld  t %.4f s: removed %zu fluid particle%s (%.4g kg) that left through the "
+        "  step %8lld  t %.4f s: removed %lld fluid particle%s (%.4g kg)%s that left through the "
         "open side%s %s, %sid %lld at (%.4g, %.4g, %.4g) m, %.3g m/s; removed so far: %lld, "
         "%.4g kg = %.3g %% of the fluid mass\n",
-        static_cast<long long>(step), st.time, n, n > 1 ? "s" : "", mass, n_sides > 1 ? "s" : "",
-        sides.c_str(), n > 1 ? "e.g. " : "", static_cast<long long>(first[0]), first[4], first[5],
-        first[6], std::sqrt(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]),
-        static_cast<long long>(st.removed), b.mass, 100.0 * b.mass / resolved_.fluid_mass);
+        static_cast<long long>(line.step), line.time, static_cast<long long>(line.count),
+        line.count > 1 ? "s" : "", line.mass, since.c_str(), n_sides > 1 ? "s" : "", sides.c_str(),
+        line.count > 1 ? "e.g. " : "", static_cast<long long>(e[0]), e[1], e[2], e[3], e[4],
+        static_cast<long long>(state_.removed), b.mass, 100.0 * b.mass / resolved_.fluid_mass);
     std::fflush(stdout);
+    line = RemovalLine{};
   }
 
   /// After a list build, at the build's positions: the counts publish_balance() reports and
@@ -1623,6 +1662,8 @@ class Simulation {
   LoopState state_;
   std::string status_ = "completed", status_reason_;  ///< "diverged": the watchdog stopped it
   Vec<D> watch_margin_ = Vec<D>::Zero();  ///< watchdog: how far outside the domain, per axis
+  RemovalLine removal_line_;              ///< removals not reported yet (rank 0, print_removals())
+  double last_removal_line_ = -1;         ///< wall time of the last such line (-1: none yet)
   StepCounters counters_;
   double pairs_ = 0.0;
   double list_bytes_ = 0.0, particle_bytes_ = 0.0;  ///< peaks (track_memory())
