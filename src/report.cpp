@@ -99,7 +99,7 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   // Momentum drift relative to mass times a reference speed (the sound speed for a gas).
   const double v_scale = std::max(r.resolved.v_ref, r.resolved.c0);
   const double p_scale = v_scale > 0 ? a.mass * v_scale : 1.0;
-  // Drifts of the budget that includes the fluid removed through open sides (as it was when
+  // Drifts of the budget that includes the fluid removed outside the domain (as it was when
   // removed): what the method conserves.
   const Diagnostics& out = r.removed;
   double dp = 0.0;
@@ -116,7 +116,8 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   j["ranks"] = r.ranks;
   j["decomposition"] = r.decomposition;
   j["particles"] = {{"fluid", r.n_fluid}, {"wall", r.n_wall}};
-  // Fluid that left through an open side (README, "Runs that fail"); fluid counts the rest.
+  // Fluid removed outside the domain (README, "Fluid that leaves the domain is removed");
+  // particles.fluid counts the rest.
   j["removed"] = {{"fluid", r.n_fluid_removed},
                   {"mass", out.mass},
                   {"mass_share", a.mass > 0 ? out.mass / a.mass : 0.0},
@@ -210,12 +211,11 @@ void print_report(std::FILE* out, const RunReport& r) {
                "wall particle\n",
                r.min_wall_distance, r.min_wall_time, r.min_wall_particle_distance);
   if (r.n_fluid_removed > 0)
-    fmt::print(
-        out,
-        "  removed through open sides: {} fluid particle{}, {:.6g} kg ({:.3g} % of the fluid "
-        "mass), carrying {:.6g} J\n",
-        r.n_fluid_removed, r.n_fluid_removed > 1 ? "s" : "", r.removed.mass,
-        r.first.mass > 0 ? 100.0 * r.removed.mass / r.first.mass : 0.0, r.removed.total());
+    fmt::print(out,
+               "  removed, having left the domain: {} fluid particle{}, {:.6g} kg ({:.3g} % of the "
+               "fluid mass), carrying {:.6g} J\n",
+               r.n_fluid_removed, r.n_fluid_removed > 1 ? "s" : "", r.removed.mass,
+               r.first.mass > 0 ? 100.0 * r.removed.mass / r.first.mass : 0.0, r.removed.total());
   fmt::print(out, "  max density error {:.3g} %; energy {:.6g} J -> {:.6g} J; mass {:.6g} kg\n",
              100.0 * r.max_density_error, r.first.total(), r.last.total(), r.last.mass);
 }

@@ -209,11 +209,11 @@ struct LoopState {
   Diagnostics last{};
   double next_checkpoint = 0.0;  ///< simulated time of the next checkpoint (checkpoint_interval)
   int checkpoints = 0;           ///< index of the next checkpoint file
-  /// Fluid removed through open sides (Simulation::remove_escaped()): how many particles, and
+  /// Fluid removed outside the domain (Simulation::remove_escaped()): how many particles, and
   /// the mass, momentum, kinetic, gravity and heat energy they carried when removed.
   std::int64_t removed = 0;
   Diagnostics removed_budget{};
-  /// The watchdog found a fluid particle beyond an open side: the next step rebuilds the
+  /// The watchdog found a fluid particle that escaped (exit_of()): the next step rebuilds the
   /// lists (and so removes it) whatever the Verlet skin says.
   bool rebuild_due = false;
 };
@@ -376,7 +376,7 @@ class Simulation {
             post_integrate ? nullptr : &ctx.counters, counter_sums, counter_maxes);
         if (!st.first) st.first = diag;
         diverged = watchdog(diag, *st.first, worst);
-        // A fluid particle beyond an open side: the next step rebuilds the lists, which
+        // A fluid particle escaped (exit_of()): the next step rebuilds the lists, which
         // removes it (remove_escaped()).
         if (worst > 0 && static_cast<long long>(worst) / kIdRange == kEscaped)
           st.rebuild_due = true;
@@ -935,30 +935,48 @@ class Simulation {
     return {face / dx, std::sqrt(near2) / dx};
   }
 
-  /// Whether x lies beyond the plane of an open face of the domain box: a side with no wall on
-  /// a non-periodic axis (the top of an open tank). A particle outside the watchdog's margin
-  /// there left through that side (or over a wall's top), not through a wall. `side`, if not
-  /// null, gets the first such face (2 * axis + 0 for low, + 1 for high).
-  bool beyond_open_face(const Vec<D>& x, int* side = nullptr) const {
+  /// How a (finite) fluid particle at x stands against the watchdog's margin (watch_margin_,
+  /// beyond the domain box on each non-periodic axis). `side`: -1 within the margin everywhere,
+  /// else a side it is past by more than the margin (2 * axis + 0 for low, + 1 for high).
+  /// `through_wall`: it is past the margin of a walled side and lies within the walls' extent
+  /// on every other axis (the walls' depth plus a spacing beyond a walled side, the domain's
+  /// edge on an open one: wall_gap()'s notion), so it went through that wall; `side` is then
+  /// that wall's. Otherwise it left through an open side (no wall, not periodic), or went over
+  /// a wall's top and fell outside it: it escaped (removed, remove_escaped()).
+  struct Exit {
+    int side = -1;
+    bool through_wall = false;
+  };
+  Exit exit_of(const Vec<D>& x) const {
+    const auto& walled = case_.walls.sides;
+    const double thick = (wall_layers(case_) + 1) * case_.dx;  // as in wall_gap()
+    Exit e;
     for (int k = 0; k < D; ++k) {
       if (case_.periodic[k]) continue;
       for (int s = 0; s < 2; ++s) {
-        if (case_.walls.sides[2 * k + s]) continue;
-        if (s == 0 ? x[k] < grid_.lo()[k] : x[k] > grid_.hi()[k]) {
-          if (side) *side = 2 * k + s;
-          return true;
+        const bool past = s == 0 ? x[k] < grid_.lo()[k] - watch_margin_[k]
+                                 : x[k] > grid_.hi()[k] + watch_margin_[k];
+        if (!past) continue;
+        if (e.side < 0) e.side = 2 * k + s;
+        if (!walled[2 * k + s] || e.through_wall) continue;
+        bool within = true;
+        for (int j = 0; j < D; ++j) {
+          if (j == k || case_.periodic[j]) continue;
+          within = within && x[j] >= grid_.lo()[j] - (walled[2 * j] ? thick : 0.0) &&
+                   x[j] <= grid_.hi()[j] + (walled[2 * j + 1] ? thick : 0.0);
         }
+        if (within) e = {2 * k + s, true};
       }
     }
-    return false;
+    return e;
   }
 
   /// 0 for a healthy local fluid particle, else its watchdog key: a non-finite position,
   /// velocity or acceleration; outside the domain by more than the wall thickness plus one
-  /// support radius plus a quarter of the domain (watch_margin_), on a non-periodic axis, and
-  /// not beyond an open face (it went through a wall); faster than speed_limit(); outside
-  /// beyond an open face (kEscaped: not an error, removed at the next list build,
-  /// remove_escaped()). The fatal codes are smaller, so they win the reduction.
+  /// support radius plus a quarter of the domain (watch_margin_) through a wall (exit_of());
+  /// faster than speed_limit(); outside by more than that margin otherwise (kEscaped: not an
+  /// error, removed at the next list build, remove_escaped()). The fatal codes are smaller,
+  /// so they win the reduction.
   double watchdog_key(std::size_t i) const {
     if (particles_.kind[i] != Kind::Fluid) return 0.0;
     const Vec<D>& x = particles_.x[i];
@@ -966,18 +984,13 @@ class Simulation {
     if (!x.allFinite() || !particles_.v[i].allFinite() || !particles_.a[i].allFinite()) {
       code = kNonFinite;
     } else {
-      bool outside = false;
-      for (int k = 0; k < D; ++k)
-        if (!case_.periodic[k] &&
-            (x[k] < grid_.lo()[k] - watch_margin_[k] || x[k] > grid_.hi()[k] + watch_margin_[k]))
-          outside = true;
-      const bool open = outside && beyond_open_face(x);
+      const Exit exit = exit_of(x);
       const double v_limit = speed_limit();
-      if (outside && !open)
+      if (exit.through_wall)
         code = kOutside;
       else if (v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
         code = kTooFast;
-      else if (open)
+      else if (exit.side >= 0)
         code = kEscaped;
     }
     return code == 0 ? 0.0 : static_cast<double>(code * kIdRange + particles_.id[i]);
@@ -1010,7 +1023,7 @@ class Simulation {
                     id, what, where[0], where[1], where[2], where[3], speed_limit());
       return buf;
     }
-    // The fluid removed through open sides took its energy with it (remove_escaped()).
+    // The fluid removed outside the domain took its energy with it (remove_escaped()).
     const double e0 = first.total(), e = d.total() + state_.removed_budget.total();
     const double fluid_mass = resolved_.fluid_mass;
     const double scale = std::max(
@@ -1149,14 +1162,14 @@ class Simulation {
     track_memory();
   }
 
-  /// Removes the fluid particles that left the domain through an open side (watchdog_key()
-  /// kEscaped: beyond the margin and beyond an open face, finite and within the speed bound),
+  /// Removes the fluid particles that left the domain (watchdog_key() kEscaped: past the
+  /// margin, not through a wall (exit_of()), finite and within the speed bound),
   /// at a list rebuild, before migration: the one point of a step where particles leave. The
   /// decision reads only each particle's own state, so every rank count removes the same
   /// particles on the same step. The removed records are gathered on every rank and booked in
   /// id order (LoopState::removed_budget); the remaining fluid ids are renumbered to stay
   /// 0 .. n - 1 (the rows of the snapshots and checkpoints; order kept, so every order that
-  /// breaks ties by id is unchanged); rank 0 prints one line. Collective.
+  /// breaks ties by id is unchanged); rank 0 reports them (print_removals()). Collective.
   void remove_escaped(std::int64_t step) {
     LoopState& st = state_;
     st.rebuild_due = false;
@@ -1169,8 +1182,7 @@ class Simulation {
         ++i;
         continue;
       }
-      int side = 0;
-      beyond_open_face(particles_.x[i], &side);
+      const int side = exit_of(particles_.x[i]).side;
       const auto x3 = to3<D>(particles_.x[i]), v3 = to3<D>(particles_.v[i]);
       mine.insert(mine.end(),
                   {static_cast<double>(particles_.id[i]), static_cast<double>(side),
@@ -1257,14 +1269,18 @@ class Simulation {
     RemovalLine& line = removal_line_;
     if (line.count == 0) return;
     static constexpr std::array<const char*, 6> kSides{"x-", "x+", "y-", "y+", "z-", "z+"};
-    std::string sides;  // "y+", or "y+: 3, x+: 1" when they left through several
+    // "y+ (open)", or "y+ (open): 3, x+ (over its wall): 1" when they left past several sides
+    std::string sides;
     const auto n_sides = std::count_if(line.per_side.begin(), line.per_side.end(),
                                        [](std::int64_t c) { return c > 0; });
-    for (std::size_t k = 0; k < line.per_side.size(); ++k)
-      if (line.per_side[k] > 0)
-        sides += n_sides == 1 ? std::string(kSides[k])
-                              : fmt::format("{}{}: {}", sides.empty() ? "" : ", ", kSides[k],
-                                            line.per_side[k]);
+    for (std::size_t k = 0; k < line.per_side.size(); ++k) {
+      if (line.per_side[k] == 0) continue;
+      const std::string name =
+          fmt::format("{} ({})", kSides[k], case_.walls.sides[k] ? "over its wall" : "open");
+      sides += n_sides == 1
+                   ? name
+                   : fmt::format("{}{}: {}", sides.empty() ? "" : ", ", name, line.per_side[k]);
+    }
     const std::string since =
         line.first_step == line.step
             ? std::string()
@@ -1272,8 +1288,8 @@ class Simulation {
     const auto& e = line.example;
     const Diagnostics& b = state_.removed_budget;
     std::printf(
-        "  step %8lld  t %.4f s: removed %lld fluid particle%s (%.4g kg)%s that left through the "
-        "open side%s %s, %sid %lld at (%.4g, %.4g, %.4g) m, %.3g m/s; removed so far: %lld, "
+        "  step %8lld  t %.4f s: removed %lld fluid particle%s (%.4g kg)%s that left the domain "
+        "past side%s %s, %sid %lld at (%.4g, %.4g, %.4g) m, %.3g m/s; removed so far: %lld, "
         "%.4g kg = %.3g %% of the fluid mass\n",
         static_cast<long long>(line.step), line.time, static_cast<long long>(line.count),
         line.count > 1 ? "s" : "", line.mass, since.c_str(), n_sides > 1 ? "s" : "", sides.c_str(),

@@ -61,7 +61,7 @@ struct RunReport {
   std::string status_reason;         ///< what the watchdog found
   int dimension = 0, ranks = 1, snapshots = 0;
   std::int64_t steps = 0, n_fluid = 0, n_wall = 0;
-  /// Fluid particles removed through open sides (n_fluid counts those left at the end), and
+  /// Fluid particles removed outside the domain (n_fluid counts those left at the end), and
   /// the mass, momentum and energy they carried (mass, momentum, kinetic, gravity, heat).
   std::int64_t n_fluid_removed = 0;
   Diagnostics removed{};

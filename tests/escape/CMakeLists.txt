@@ -1,6 +1,7 @@
-# Fluid that leaves the domain (README, "Runs that fail"): a particle shot out through an open
-# top is removed and reported, the run completes (1 and 2 ranks bitwise equal, restarts from
-# checkpoints before and after the removal); through a wall the run still stops (exit 3).
+# Fluid that leaves the domain (README, "Fluid that leaves the domain is removed"): particles
+# thrown out through an open top and over a wall are removed and reported, the run completes
+# (1 and 2 ranks bitwise equal, restarts from checkpoints before and between the removals);
+# through a wall the run still stops (exit 3).
 # See check_escape.py. Labels: cli, mpi (a rank-independence check).
 find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME escape_open_side

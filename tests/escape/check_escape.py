@@ -1,19 +1,22 @@
 #!/usr/bin/python3
-"""Fluid that leaves the domain (README, "Runs that fail"): removed through an open side, the
-run stopped through a wall. Runs the real binary under MPI.
+"""Fluid that leaves the domain (README, "Fluid that leaves the domain is removed"): removed
+when it left through an open side or over a wall, the run stopped when it went through a wall.
+Runs the real binary under MPI.
 
-  removed    shot_top_2d.yaml on 1 and on N ranks: exit status 0; one progress line
-             "removed 1 fluid particle ... open side y+"; summary.json "removed" holds the
-             particle and its initial mass (from the first snapshot: the thrown particle is the
-             first block's, id 0, so the others' ids shift by one), its "particles" the fluid left, the mass
-             drift of the booked budget (domain + removed) is at rounding level; every
-             snapshot's fluid rows equal the count its .xmf and series.xmf announce, ids are
-             0 .. n - 1, the first snapshot holds the particle and the last does not; the 1-
-             and N-rank snapshots are bitwise equal (every dataset but rank).
-  restart    the same on 1 rank with a checkpoint before (t ~ 0.03 s) and one after
-             (t ~ 0.06 s) the removal (t ~ 0.037 s); each continued on N ranks (--restart in a
-             copy of the folder) ends in a final snapshot bitwise equal to the uninterrupted
-             run's, with the same summary "removed".
+  removed    shot_top_2d.yaml on 1 and on N ranks (two particles thrown out: one up through
+             the open top, removed at t ~ 0.037 s, one over the x+ wall, removed at t ~ 0.092 s):
+             exit status 0; two progress lines "removed 1 fluid particle ... past side y+
+             (open)" and "... past side x+ (over its wall)", in that order; the summary line;
+             summary.json "removed" holds 2 particles and their initial mass (from the first
+             snapshot: they are the first blocks', ids 0 and 1, so the pool's ids shift),
+             "particles" the fluid left, the mass drift of the booked budget (domain + removed)
+             is at rounding level; every snapshot's fluid rows equal the count its .xmf and
+             series.xmf announce, ids are 0 .. n - 1, the counts fall by one at each removal;
+             the 1- and N-rank snapshots are bitwise equal (every dataset but rank).
+  restart    the same on 1 rank with a checkpoint before both removals (t ~ 0.035 s) and one
+             between them (t ~ 0.07 s); each continued on N ranks (--restart in a copy of the
+             folder) ends in a final snapshot bitwise equal to the uninterrupted run's, with
+             the same summary "removed".
   wall       shot_wall_2d.yaml: the particle jumps the walled top: exit status 3, one
              "error: the run diverged" line saying "it left the domain through a wall",
              summary.json "status": "diverged".
@@ -135,11 +138,14 @@ def check_removed(c, cases, ranks, scratch):
         if proc.returncode != 0:
             problems.append(f"exit status {proc.returncode}, expected 0")
         lines = [l for l in proc.stdout.splitlines() if "removed 1 fluid particle" in l]
-        if len(lines) != 1 or "open side y+" not in lines[0]:
-            problems.append(f"expected one progress line 'removed 1 fluid particle ... open "
-                            f"side y+', found {lines}")
-        if "removed through open sides: 1 fluid particle" not in proc.stdout:
-            problems.append("the summary lacks 'removed through open sides: 1 fluid particle'")
+        if len(lines) != 2 or "past side y+ (open)" not in lines[0] or \
+                "past side x+ (over its wall)" not in lines[1]:
+            problems.append(f"expected the progress lines 'removed 1 fluid particle ... past "
+                            f"side y+ (open)' and '... past side x+ (over its wall)', found "
+                            f"{lines}")
+        if "removed, having left the domain: 2 fluid particles" not in proc.stdout:
+            problems.append("the summary lacks 'removed, having left the domain: 2 fluid "
+                            "particles'")
         if not problems:
             counts = check_layout(out, problems)
             with open(os.path.join(out, "summary.json")) as f:
@@ -149,23 +155,26 @@ def check_removed(c, cases, ranks, scratch):
                 first_rows = h["fluid/position"].shape[0]
             if s["status"] != "completed":
                 problems.append(f"status {s['status']!r}")
-            if s["removed"]["fluid"] != 1:
-                problems.append(f"summary removed.fluid {s['removed']['fluid']}, expected 1")
-            if s["particles"]["fluid"] != first_rows - 1:
+            if s["removed"]["fluid"] != 2:
+                problems.append(f"summary removed.fluid {s['removed']['fluid']}, expected 2")
+            if s["particles"]["fluid"] != first_rows - 2:
                 problems.append(f"summary particles.fluid {s['particles']['fluid']}, expected "
-                                f"{first_rows - 1} (the first snapshot's {first_rows} less 1)")
-            if s["removed"]["mass"] != mass0[0]:
-                problems.append(f"removed mass {s['removed']['mass']!r}, the thrown particle's "
-                                f"{mass0[0]!r}")
+                                f"{first_rows - 2} (the first snapshot's {first_rows} less 2)")
+            thrown = mass0[1] + mass0[0]  # removed in this order (booked in id order each)
+            if s["removed"]["mass"] != thrown:
+                problems.append(f"removed mass {s['removed']['mass']!r}, the thrown particles' "
+                                f"{thrown!r}")
             if abs(s["drift"]["mass"]) > 1e-12:
                 problems.append(f"mass drift of the booked budget {s['drift']['mass']}")
-            if counts[0] != first_rows or counts[-1] != first_rows - 1:
-                problems.append(f"fluid rows per snapshot {counts}: expected {first_rows} first "
-                                f"and {first_rows - 1} last")
+            # snapshots every 0.025 s, removals at ~0.037 s and ~0.092 s
+            expected = [first_rows, first_rows, first_rows - 1, first_rows - 1, first_rows - 2]
+            if counts != expected:
+                problems.append(f"fluid rows per snapshot {counts}, expected {expected}")
             print(f"      np{n}: fluid rows per snapshot {counts}; removed "
-                  f"{s['removed']['fluid']} particle, {s['removed']['mass']:.6g} kg "
-                  f"({100 * s['removed']['mass_share']:.3g} %), {s['removed']['energy']:.6g} J; "
-                  f"{lines[0].strip()}")
+                  f"{s['removed']['fluid']} particles, {s['removed']['mass']:.6g} kg "
+                  f"({100 * s['removed']['mass_share']:.3g} %), {s['removed']['energy']:.6g} J")
+            for l in lines:
+                print("        " + l.strip())
         c.check(f"removed (np{n})", problems, proc)
         outs[n] = out
     problems = []
@@ -180,13 +189,13 @@ def check_removed(c, cases, ranks, scratch):
 def check_restart(c, cases, ranks, scratch):
     case = os.path.join(cases, "shot_top_2d.yaml")
     out = os.path.join(scratch, "ckpt")
-    proc = c.run(1, [case, "--output", out, "--quiet", "--set", "output.checkpoint_interval=0.03"])
+    proc = c.run(1, [case, "--output", out, "--quiet", "--set", "output.checkpoint_interval=0.035"])
     problems = []
     if proc.returncode != 0:
         problems.append(f"exit status {proc.returncode}")
     checkpoints = sorted(glob.glob(os.path.join(out, "checkpoint_*.h5")))
     if len(checkpoints) != 2:
-        problems.append(f"checkpoints {checkpoints}, expected 2 (t ~ 0.03 s and 0.06 s)")
+        problems.append(f"checkpoints {checkpoints}, expected 2 (t ~ 0.035 s and 0.07 s)")
     c.check("restart: the run with checkpoints", problems, proc)
     if problems:
         return

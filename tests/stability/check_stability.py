@@ -4,7 +4,7 @@
 Runs one hard case with one method as a user runs it (mpiexec -n RANKS hybridsph CASE --set ...)
 and checks, from summary.json:
   finite     the run completed (the watchdog finds no non-finite value, no escaped particle)
-             and removed no fluid through an open side (summary.json "removed": a splash that
+             and removed no fluid outside the domain (summary.json "removed": a splash that
              leaves the box is removed and the run goes on, but these domains are tall enough
              that none should);
   contained  walls.min_wall_distance, the smallest signed distance of any fluid particle to a
@@ -76,8 +76,8 @@ def main():
         ok = False
     removed = j.get("removed", {}).get("fluid", 0)
     if removed:
-        print(f"FAIL finite: {removed} fluid particles left through an open side and were "
-              f"removed ({100 * j['removed']['mass_share']:.3g} % of the fluid mass)")
+        print(f"FAIL finite: {removed} fluid particles left the domain and were removed "
+              f"({100 * j['removed']['mass_share']:.3g} % of the fluid mass)")
         ok = False
     if not gap >= a.min_gap:
         print(f"FAIL contained: min face distance {gap:.4g} dx < {a.min_gap} dx")
