@@ -209,6 +209,13 @@ struct LoopState {
   Diagnostics last{};
   double next_checkpoint = 0.0;  ///< simulated time of the next checkpoint (checkpoint_interval)
   int checkpoints = 0;           ///< index of the next checkpoint file
+  /// Fluid removed outside the domain (Simulation::remove_escaped()): how many particles, and
+  /// the mass, momentum, kinetic, gravity and heat energy they carried when removed.
+  std::int64_t removed = 0;
+  Diagnostics removed_budget{};
+  /// The watchdog found a fluid particle that escaped (exit_of()): the next step rebuilds the
+  /// lists (and so removes it) whatever the Verlet skin says.
+  bool rebuild_due = false;
 };
 
 template <int D>
@@ -240,7 +247,8 @@ class Simulation {
                     "no speed of sound can be derived (no gravity, no initial velocity)",
                     "method.c0 > 0 or time.dt");
     // A splash may rise out of an open tank: only a particle beyond the walls plus a support
-    // radius plus a quarter of the domain's extent on that axis has escaped.
+    // radius plus a quarter of the domain's extent on that axis has escaped: through an open
+    // side it is removed (remove_escaped()), next to a wall the watchdog stops the run.
     for (int k = 0; k < D; ++k)
       watch_margin_[k] = resolved_.support + (c.walls.any() ? wall_layers(c) * c.dx : 0.0) +
                          0.25 * (c.domain.hi[k] - c.domain.lo[k]);
@@ -368,6 +376,10 @@ class Simulation {
             post_integrate ? nullptr : &ctx.counters, counter_sums, counter_maxes);
         if (!st.first) st.first = diag;
         diverged = watchdog(diag, *st.first, worst);
+        // A fluid particle escaped (exit_of()): the next step rebuilds the lists, which
+        // removes it (remove_escaped()).
+        if (worst > 0 && static_cast<long long>(worst) / kIdRange == kEscaped)
+          st.rebuild_due = true;
       });
       if (!diverged.empty()) {
         if (rank_ == 0)
@@ -384,8 +396,9 @@ class Simulation {
       }
       st.min_wall_particle_distance =
           std::min(st.min_wall_particle_distance, diag.min_wall_particle_distance);
-      if (diag.total() - st.first->total() > st.max_energy_rise) {
-        st.max_energy_rise = diag.total() - st.first->total();
+      const double budget = diag.total() + st.removed_budget.total();  // with what left
+      if (budget - st.first->total() > st.max_energy_rise) {
+        st.max_energy_rise = budget - st.first->total();
         st.max_energy_rise_time = st.time;
       }
       st.last = diag;
@@ -464,6 +477,7 @@ class Simulation {
       }
     }
     MPI_Pcontrol(0);
+    if (rank_ == 0 && options_.progress) print_removals();  // those not reported yet
     const double wall = MPI_Wtime() - wall0;
     RunReport report = make_report(st.step, st.time, wall, *st.first, st.max_density_error);
     report.status = status_;
@@ -605,13 +619,19 @@ class Simulation {
     state["last"] = to_json(st.last);
     state["rebalances"] = rebalances_;
     state["skin"] = exact(skin_);
+    state["removed"] = st.removed;
+    state["removed_budget"] = to_json(st.removed_budget);
+    state["rebuild_due"] = st.rebuild_due;
     nlohmann::json& counters = state["counters"] = nlohmann::json::object();
     for (const auto& [name, series] : counters_.series())
       counters[name] = {
           {"total", exact(series.total)}, {"max", exact(series.max)}, {"steps", series.steps}};
     nlohmann::json& snapshots = state["snapshots"] = nlohmann::json::array();
     for (const auto& info : snapshots_)
-      snapshots.push_back({{"index", info.index}, {"time", exact(info.time)}, {"step", info.step}});
+      snapshots.push_back({{"index", info.index},
+                           {"time", exact(info.time)},
+                           {"step", info.step},
+                           {"fluid", info.fluid_count}});
     nlohmann::json& phases = state["phases"] = nlohmann::json::array();
     for (const auto& phase : phases_) {
       nlohmann::json values = nlohmann::json::object();
@@ -709,15 +729,23 @@ class Simulation {
       rebalances_ = static_cast<int>(json_int(state.at("rebalances")));
       // The lists' reuse schedule depends on the skin: the interrupted run's, not --skin.
       skin_ = exact(state.at("skin"));
+      if (state.contains("removed")) {  // checkpoints from before the removal: absent
+        st.removed = json_int(state.at("removed"));
+        st.removed_budget = diagnostics_of(state.at("removed_budget"));
+        st.rebuild_due = state.at("rebuild_due").get<bool>();
+        resolved_.n_fluid -= st.removed;  // the checkpoint's fluid rows
+      }
       std::map<std::string, StepCounters::Series> series;
       for (const auto& [name, value] : state.at("counters").items())
         series[name] = StepCounters::Series{exact(value.at("total")), exact(value.at("max")),
                                             json_int(value.at("steps"))};
       counters_.restore(std::move(series));
-      for (const auto& entry : state.at("snapshots"))
+      for (const auto& entry : state.at("snapshots")) {
         snapshots_.push_back({static_cast<int>(json_int(entry.at("index"))),
                               exact(entry.at("time")), json_int(entry.at("step")), D,
                               run_attributes(case_, resolved_)});
+        if (entry.contains("fluid")) snapshots_.back().fluid_count = json_int(entry.at("fluid"));
+      }
       const auto& phases = state.at("phases");
       if (phases.size() != phases_.size())
         throw refuse("its phases differ from the case's (another build or case)");
@@ -864,7 +892,7 @@ class Simulation {
 
   // The watchdog's per-particle triggers, in this order of priority, as keys code * 2^40 + id
   // (exact in a double, and the smallest one names the first trigger of the lowest id).
-  enum WatchCode : long long { kNonFinite = 1, kOutside = 2, kTooFast = 3 };
+  enum WatchCode : long long { kNonFinite = 1, kOutside = 2, kTooFast = 3, kEscaped = 4 };
   static constexpr long long kIdRange = 1LL << 40;
 
   /// A speed no particle of a healthy run reaches (Resolved::speed_bound, from the method).
@@ -907,10 +935,48 @@ class Simulation {
     return {face / dx, std::sqrt(near2) / dx};
   }
 
+  /// How a (finite) fluid particle at x stands against the watchdog's margin (watch_margin_,
+  /// beyond the domain box on each non-periodic axis). `side`: -1 within the margin everywhere,
+  /// else a side it is past by more than the margin (2 * axis + 0 for low, + 1 for high).
+  /// `through_wall`: it is past the margin of a walled side and lies within the walls' extent
+  /// on every other axis (the walls' depth plus a spacing beyond a walled side, the domain's
+  /// edge on an open one: wall_gap()'s notion), so it went through that wall; `side` is then
+  /// that wall's. Otherwise it left through an open side (no wall, not periodic), or went over
+  /// a wall's top and fell outside it: it escaped (removed, remove_escaped()).
+  struct Exit {
+    int side = -1;
+    bool through_wall = false;
+  };
+  Exit exit_of(const Vec<D>& x) const {
+    const auto& walled = case_.walls.sides;
+    const double thick = (wall_layers(case_) + 1) * case_.dx;  // as in wall_gap()
+    Exit e;
+    for (int k = 0; k < D; ++k) {
+      if (case_.periodic[k]) continue;
+      for (int s = 0; s < 2; ++s) {
+        const bool past = s == 0 ? x[k] < grid_.lo()[k] - watch_margin_[k]
+                                 : x[k] > grid_.hi()[k] + watch_margin_[k];
+        if (!past) continue;
+        if (e.side < 0) e.side = 2 * k + s;
+        if (!walled[2 * k + s] || e.through_wall) continue;
+        bool within = true;
+        for (int j = 0; j < D; ++j) {
+          if (j == k || case_.periodic[j]) continue;
+          within = within && x[j] >= grid_.lo()[j] - (walled[2 * j] ? thick : 0.0) &&
+                   x[j] <= grid_.hi()[j] + (walled[2 * j + 1] ? thick : 0.0);
+        }
+        if (within) e = {2 * k + s, true};
+      }
+    }
+    return e;
+  }
+
   /// 0 for a healthy local fluid particle, else its watchdog key: a non-finite position,
   /// velocity or acceleration; outside the domain by more than the wall thickness plus one
-  /// support radius plus a quarter of the domain (watch_margin_), on a non-periodic axis; faster
-  /// than speed_limit().
+  /// support radius plus a quarter of the domain (watch_margin_) through a wall (exit_of());
+  /// faster than speed_limit(); outside by more than that margin otherwise (kEscaped: not an
+  /// error, removed at the next list build, remove_escaped()). The fatal codes are smaller,
+  /// so they win the reduction.
   double watchdog_key(std::size_t i) const {
     if (particles_.kind[i] != Kind::Fluid) return 0.0;
     const Vec<D>& x = particles_.x[i];
@@ -918,13 +984,14 @@ class Simulation {
     if (!x.allFinite() || !particles_.v[i].allFinite() || !particles_.a[i].allFinite()) {
       code = kNonFinite;
     } else {
-      for (int k = 0; k < D; ++k)
-        if (!case_.periodic[k] &&
-            (x[k] < grid_.lo()[k] - watch_margin_[k] || x[k] > grid_.hi()[k] + watch_margin_[k]))
-          code = kOutside;
+      const Exit exit = exit_of(x);
       const double v_limit = speed_limit();
-      if (code == 0 && v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
+      if (exit.through_wall)
+        code = kOutside;
+      else if (v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
         code = kTooFast;
+      else if (exit.side >= 0)
+        code = kEscaped;
     }
     return code == 0 ? 0.0 : static_cast<double>(code * kIdRange + particles_.id[i]);
   }
@@ -935,7 +1002,7 @@ class Simulation {
   /// budget grown past its start by more than the larger of the initial kinetic energy plus
   /// M v_ref^2 / 2 and |E(0)| (physical runs lose energy to viscosity or book it as heat).
   std::string watchdog(const Diagnostics& d, const Diagnostics& first, double worst) const {
-    if (worst > 0) {
+    if (worst > 0 && static_cast<long long>(worst) / kIdRange != kEscaped) {
       const auto key = static_cast<long long>(worst);
       const long long code = key / kIdRange, id = key % kIdRange;
       // The particle's position and speed, from the rank that holds it.
@@ -948,7 +1015,7 @@ class Simulation {
       MPI_Allreduce(MPI_IN_PLACE, where.data(), 4, MPI_DOUBLE, MPI_SUM, comm_);
       char buf[400];
       const char* what = code == kNonFinite ? "a non-finite position, velocity or acceleration"
-                         : code == kOutside ? "it left the domain"
+                         : code == kOutside ? "it left the domain through a wall"
                                             : "its speed exceeds the watchdog's bound";
       std::snprintf(buf, sizeof buf,
                     "fluid particle %lld: %s (position (%.4g, %.4g, %.4g) m, speed %.4g m/s; "
@@ -956,7 +1023,8 @@ class Simulation {
                     id, what, where[0], where[1], where[2], where[3], speed_limit());
       return buf;
     }
-    const double e0 = first.total(), e = d.total();
+    // The fluid removed outside the domain took its energy with it (remove_escaped()).
+    const double e0 = first.total(), e = d.total() + state_.removed_budget.total();
     const double fluid_mass = resolved_.fluid_mass;
     const double scale = std::max(
         first.kinetic + 0.5 * fluid_mass * resolved_.v_ref * resolved_.v_ref, std::abs(e0));
@@ -981,7 +1049,7 @@ class Simulation {
   /// Whether the lists built at the last rebuild still hold every pair within the support,
   /// given the largest displacement since that build over all ranks (StepMaxima::moved).
   bool lists_valid(std::int64_t step, double moved) const {
-    if (step == 0 || skin_ <= 0.0) return false;
+    if (step == 0 || skin_ <= 0.0 || state_.rebuild_due) return false;
     return 2.0 * moved <= skin_;
   }
 
@@ -1072,6 +1140,7 @@ class Simulation {
           rebalance();
           next_balance_ = step + kBalanceInterval;
         }
+        remove_escaped(step);
         halo_->migrate(particles_);
         if (step >= next_sort_) {
           sort_by_cell();
@@ -1091,6 +1160,143 @@ class Simulation {
     });
     pairs_ += static_cast<double>(neighbours_.total_pairs());
     track_memory();
+  }
+
+  /// Removes the fluid particles that left the domain (watchdog_key() kEscaped: past the
+  /// margin, not through a wall (exit_of()), finite and within the speed bound),
+  /// at a list rebuild, before migration: the one point of a step where particles leave. The
+  /// decision reads only each particle's own state, so every rank count removes the same
+  /// particles on the same step. The removed records are gathered on every rank and booked in
+  /// id order (LoopState::removed_budget); the remaining fluid ids are renumbered to stay
+  /// 0 .. n - 1 (the rows of the snapshots and checkpoints; order kept, so every order that
+  /// breaks ties by id is unchanged); rank 0 reports them (print_removals()). Collective.
+  void remove_escaped(std::int64_t step) {
+    LoopState& st = state_;
+    st.rebuild_due = false;
+    particles_.drop_ghosts();
+    constexpr int kRecord = 10;  // id, side, mass, heat, x[3], v[3]
+    std::vector<double> mine;
+    for (std::size_t i = 0; i < particles_.n_local;) {
+      if (particles_.kind[i] != Kind::Fluid ||
+          static_cast<long long>(watchdog_key(i)) / kIdRange != kEscaped) {
+        ++i;
+        continue;
+      }
+      const int side = exit_of(particles_.x[i]).side;
+      const auto x3 = to3<D>(particles_.x[i]), v3 = to3<D>(particles_.v[i]);
+      mine.insert(mine.end(),
+                  {static_cast<double>(particles_.id[i]), static_cast<double>(side),
+                   particles_.m[i], particles_.has(Field::Energy) ? particles_.u[i] : 0.0, x3[0],
+                   x3[1], x3[2], v3[0], v3[1], v3[2]});
+      particles_.erase_local_swap(i);  // i now holds the former last particle
+    }
+    int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(nranks_)), displs(counts.size());
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+    int total = 0;
+    for (int r = 0; r < nranks_; ++r) {
+      displs[r] = total;
+      total += counts[r];
+    }
+    if (total == 0) return;
+    std::vector<double> all(static_cast<std::size_t>(total));
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                   MPI_DOUBLE, comm_);
+    const std::size_t n = all.size() / kRecord;
+    std::vector<const double*> rec(n);
+    for (std::size_t k = 0; k < n; ++k) rec[k] = all.data() + k * kRecord;
+    std::sort(rec.begin(), rec.end(), [](const double* a, const double* b) { return a[0] < b[0]; });
+    std::vector<std::int64_t> ids(n);
+    const Vec<D> g = case_.effects.gravity ? from3<D>(*case_.effects.gravity) : Vec<D>::Zero();
+    double mass = 0.0;
+    std::array<int, 6> per_side{};
+    Diagnostics& b = st.removed_budget;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double* r = rec[k];
+      ids[k] = static_cast<std::int64_t>(r[0]);
+      ++per_side[static_cast<std::size_t>(r[1])];
+      const double m = r[2];
+      Vec<D> x, v;
+      for (int j = 0; j < D; ++j) {
+        x[j] = r[4 + j];
+        v[j] = r[7 + j];
+      }
+      mass += m;
+      b.mass += m;
+      for (int j = 0; j < D; ++j) b.momentum[j] += m * v[j];
+      b.kinetic += 0.5 * m * v.squaredNorm();
+      b.gravity -= m * g.dot(x);
+      b.heat += m * r[3];
+    }
+    for (std::size_t i = 0; i < particles_.n_local; ++i)
+      if (particles_.kind[i] == Kind::Fluid)
+        particles_.id[i] -=
+            std::lower_bound(ids.begin(), ids.end(), particles_.id[i]) - ids.begin();
+    st.removed += static_cast<std::int64_t>(n);
+    resolved_.n_fluid -= static_cast<std::int64_t>(n);  // the snapshots' and checkpoints' rows
+    if (rank_ != 0 || !options_.progress) return;
+    RemovalLine& line = removal_line_;
+    if (line.count == 0) {
+      line.first_step = step;
+      line.first_time = st.time;
+      const double* r = rec.front();
+      line.example = {r[0], r[4], r[5], r[6], std::sqrt(r[7] * r[7] + r[8] * r[8] + r[9] * r[9])};
+    }
+    line.count += static_cast<std::int64_t>(n);
+    line.mass += mass;
+    for (std::size_t k = 0; k < per_side.size(); ++k) line.per_side[k] += per_side[k];
+    line.step = step;
+    line.time = st.time;
+    // The first removal at once, then at most one line a second (a splash may shed particles
+    // every step), like the progress lines; what is left is printed at the end of the run.
+    const double now = MPI_Wtime();
+    if (last_removal_line_ < 0 || now - last_removal_line_ >= 1.0) {
+      last_removal_line_ = now;
+      print_removals();
+    }
+  }
+
+  /// What print_removals() reports: the removals since the last such line (rank 0).
+  struct RemovalLine {
+    std::int64_t count = 0, first_step = 0, step = 0;
+    double mass = 0.0, first_time = 0.0, time = 0.0;
+    std::array<std::int64_t, 6> per_side{};
+    std::array<double, 5> example{};  ///< the first one's id, position and speed
+  };
+
+  /// One progress line on the removals since the last one (rank 0; nothing if none).
+  void print_removals() {
+    RemovalLine& line = removal_line_;
+    if (line.count == 0) return;
+    static constexpr std::array<const char*, 6> kSides{"x-", "x+", "y-", "y+", "z-", "z+"};
+    // "y+ (open)", or "y+ (open): 3, x+ (over its wall): 1" when they left past several sides
+    std::string sides;
+    const auto n_sides = std::count_if(line.per_side.begin(), line.per_side.end(),
+                                       [](std::int64_t c) { return c > 0; });
+    for (std::size_t k = 0; k < line.per_side.size(); ++k) {
+      if (line.per_side[k] == 0) continue;
+      const std::string name =
+          fmt::format("{} ({})", kSides[k], case_.walls.sides[k] ? "over its wall" : "open");
+      sides += n_sides == 1
+                   ? name
+                   : fmt::format("{}{}: {}", sides.empty() ? "" : ", ", name, line.per_side[k]);
+    }
+    const std::string since =
+        line.first_step == line.step
+            ? std::string()
+            : fmt::format(" since step {} (t {:.4f} s)", line.first_step, line.first_time);
+    const auto& e = line.example;
+    const Diagnostics& b = state_.removed_budget;
+    std::printf(
+        "  step %8lld  t %.4f s: removed %lld fluid particle%s (%.4g kg)%s that left the domain "
+        "past side%s %s, %sid %lld at (%.4g, %.4g, %.4g) m, %.3g m/s; removed so far: %lld, "
+        "%.4g kg = %.3g %% of the fluid mass\n",
+        static_cast<long long>(line.step), line.time, static_cast<long long>(line.count),
+        line.count > 1 ? "s" : "", line.mass, since.c_str(), n_sides > 1 ? "s" : "", sides.c_str(),
+        line.count > 1 ? "e.g. " : "", static_cast<long long>(e[0]), e[1], e[2], e[3], e[4],
+        static_cast<long long>(state_.removed), b.mass, 100.0 * b.mass / resolved_.fluid_mass);
+    std::fflush(stdout);
+    line = RemovalLine{};
   }
 
   /// After a list build, at the build's positions: the counts publish_balance() reports and
@@ -1371,6 +1577,7 @@ class Simulation {
                         case_.walls.any() ? std::optional(resolved_.n_wall) : std::nullopt);
     SnapshotInfo info{static_cast<int>(snapshots_.size()), time, step, D,
                       run_attributes(case_, resolved_)};
+    info.fluid_count = resolved_.n_fluid;  // series.xmf: each snapshot's rows (removals)
     write_snapshot(comm_, options_.output_dir, info, groups);
     snapshots_.push_back(info);
     if (rank_ == 0) write_series(options_.output_dir, snapshots_, groups);
@@ -1413,10 +1620,14 @@ class Simulation {
     r.steps = steps;
     r.time = time;
     r.wall_seconds = wall;
-    r.n_fluid = resolved_.n_fluid;
+    r.n_fluid = resolved_.n_fluid;  // at the end: removed fluid is not counted
+    r.n_fluid_removed = state_.removed;
+    r.removed = state_.removed_budget;
     r.n_wall = resolved_.n_wall;
     r.particle_steps_per_second =
-        wall > 0 ? static_cast<double>(resolved_.n_fluid + resolved_.n_wall) * steps / wall : 0;
+        wall > 0 ? static_cast<double>(resolved_.n_fluid + state_.removed + resolved_.n_wall) *
+                       static_cast<double>(steps) / wall
+                 : 0;
     r.decomposition = decomposition_.description();
     for (const auto& phase : phases_) r.phases.push_back(phase->name());
     r.timer_names = timers_.names();
@@ -1467,6 +1678,8 @@ class Simulation {
   LoopState state_;
   std::string status_ = "completed", status_reason_;  ///< "diverged": the watchdog stopped it
   Vec<D> watch_margin_ = Vec<D>::Zero();  ///< watchdog: how far outside the domain, per axis
+  RemovalLine removal_line_;              ///< removals not reported yet (rank 0, print_removals())
+  double last_removal_line_ = -1;         ///< wall time of the last such line (-1: none yet)
   StepCounters counters_;
   double pairs_ = 0.0;
   double list_bytes_ = 0.0, particle_bytes_ = 0.0;  ///< peaks (track_memory())
