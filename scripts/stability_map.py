@@ -105,9 +105,13 @@ def main():
                             drift = None
                             if e.get("initial_total"):
                                 drift = (e["total"] - e["initial_total"]) / abs(e["initial_total"])
+                            removed = (sm.get("removed") or {}).get("fluid", 0)
+                            note = r.err[:160] if verdict != "stable" else ""
+                            if removed:  # left through an open side (README): the box, not the method
+                                note = f"{removed} fluid particles removed outside the domain; " + note
                             rec.update(verdict=verdict, rc=r.rc, steps=sm.get("steps"), time=sm.get("time"),
                                        max_density_error=sm.get("max_density_error"), energy_drift=drift,
-                                       cpu=r.cpu, note=r.err[:160] if verdict != "stable" else "")
+                                       cpu=r.cpu, removed=removed, note=note)
                             sphrun.cleanup(r)
                         rows.append(rec)
                         with open(args.json, "w") as f:  # as it goes: a partial map can be written
@@ -206,7 +210,7 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
     for case in cases:
         L += [f"## {case} (cases/atlas/stab_{case}.yaml)", "",
               "Max density error [%] of a stable run, **D** diverged (watchdog), energy drift in "
-              "brackets [%].", "",
+              "brackets [%]; \"N removed\": N fluid particles left the domain (removed, README).", "",
               "| method | H [dx] | " + " | ".join(f"dt x {m:g}" for m in mults) + " |",
               "| --- | --- " + "| --- " * len(mults) + "|"]
         for method in methods:
@@ -217,7 +221,8 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
                     if r is None:
                         cs.append("")
                     elif r["verdict"] == "stable":
-                        cs.append(f"{100 * r['max_density_error']:.2g} ({100 * r['energy_drift']:+.2g})")
+                        cs.append(f"{100 * r['max_density_error']:.2g} ({100 * r['energy_drift']:+.2g})"
+                                  + (f", {r['removed']} removed" if r.get("removed") else ""))
                     elif r["verdict"] == "diverged":
                         t = r.get("time")
                         cs.append(f"**D**" + (f" t={t:.2g}" if t is not None else ""))

@@ -3,8 +3,9 @@
 # t = 0.04 s), four times the free-fall speed sqrt(2 g H) = 2 m/s of the block; the methods'
 # default reference speed takes the initial 8 m/s (--validate: v_ref 8 m/s, c0 80 m/s for WCSPH),
 # so the step shrinks with it. The domain is 4 m high:
-# the splash rises up to v^2 / (2 g) = 3.3 m, and a particle above the domain would count as
-# escaped for the watchdog (a verdict on the box, not on the method).
+# the splash rises up to v^2 / (2 g) = 3.3 m, and a particle above the domain would be removed
+# (README, "Fluid that leaves the domain is removed"; scripts/stability_map.py notes it: a
+# verdict on the box, not on the method).
 name: stab_fast_impact
 dimension: 2
 domain: {lo: [0.0, 0.0], hi: [0.8, 4.0]}

@@ -217,8 +217,8 @@ effects: {gravity: [0, 0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 }
 
 // 1D gas (Sod-like states, equal masses), the energy equation and conductivity across ranks.
-// The domain leaves room for the end particles that expand into vacuum (the watchdog stops a
-// run whose particles leave the domain).
+// The domain leaves room for the end particles that expand into vacuum (a particle that left
+// the domain would be removed, and this test compares every particle's position).
 TEST(RankIndependenceTest, ShockTube1DBitwise) {
   expect_same_positions(R"(
 dimension: 1

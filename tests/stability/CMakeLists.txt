@@ -54,7 +54,8 @@ set(dam_slow "resolution.dx=0.02" "time.end=1.2" "output.interval=1.2" "domain.h
 set(small_fast "resolution.dx=0.04")
 set(small_slow "resolution.dx=0.02")
 # The dam break's right-wall impact (T ~ 3.3) and run-up; a 5 m tall domain: the splash rises
-# above the case's 3 m (the watchdog stops a particle a quarter domain above an open tank).
+# above the case's 3 m (a particle a quarter domain above an open tank would be removed, and
+# check_stability.py fails a run that removed fluid: the verdict is on the method, not the box).
 stability_case(dam_break ${HYBRIDSPH_SOURCE_DIR}/cases/dam_break_2d.yaml dam_fast dam_slow)
 stability_case(drop_into_pool ${STABILITY_DIR}/cases/drop_into_pool_box_2d.yaml small_fast
                small_slow)
