@@ -47,10 +47,12 @@ inline std::string read_text(const std::filesystem::path& file) {
   return s.str();
 }
 
-/// The number after `"key": ` in `json`, searched from the first `"section"` (if given).
+/// The number after `"key": ` in `json`, searched from the object `"section": {` (if given).
 inline double json_number(const std::string& json, const std::string& section,
                           const std::string& key) {
-  std::size_t at = section.empty() ? 0 : json.find("\"" + section + "\"");
+  // The section is an object ("energy": {...}): a key of the same name with a number value
+  // elsewhere (summary.json's "removed": {"energy": ...}) is not it.
+  std::size_t at = section.empty() ? 0 : json.find("\"" + section + "\": {");
   if (at == std::string::npos) return NAN;
   at = json.find("\"" + key + "\":", at);
   if (at == std::string::npos) return NAN;
