@@ -244,17 +244,14 @@ class DfsphSolver {
     if (!ctx.step_follows) return;  // the final evaluation: the last step's pressure stays
     auto& p = ctx.particles;
     const double dt = ctx.dt;
-    // p.a keeps the non-pressure acceleration through the solve (only a_pressure_ changes).
+    // p.a keeps the non-pressure acceleration through the solve; solve() adds a(P) at its end.
     keep_velocity(p);
     for (const std::uint32_t i : fluid_) p.v[i] += dt * p.a[i];
     ctx.refresh_ghosts({Field::Velocity});
     const double warm = last_dt_ > 0 ? (last_dt_ / dt) * (last_dt_ / dt) : 1.0;
     const Result r = solve(ctx, /*density=*/true, dt, warm);
-    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
-      const std::uint32_t i = fluid_[fi];
-      p.a[i] += a_pressure_[fi];
-      p.v[i] = v_start_[fi];  // the stepper's v += dt a does the update
-    }
+    // The stepper's v += dt a does the update.
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) p.v[fluid_[fi]] = v_start_[fi];
     // The ghosts keep the predicted velocities: nothing reads them before the next halo build.
     last_dt_ = dt;
     dt_limit_ = step_limit(ctx, dt);
@@ -392,6 +389,11 @@ class DfsphSolver {
       error = residuals(ctx, density, dt);
       ++r.iterations;
     }
+    // The density solve's a(P) to p.a: recomputed from the P of the last apply_pressure() (P
+    // has not changed since, on any particle), bitwise the a(P) that pass found. One more pair
+    // loop per step instead of 24 B per fluid particle kept through both solves (issue 8).
+    if (density)
+      for (const std::uint32_t i : fluid_) p.a[i] += pressure_acceleration(p, ctx.neighbours, P, i);
     for (std::size_t i = 0; i < n; ++i) P[i] *= s_.rho0;  // back to Pa
     r.average = error.average();
     r.max = error.max();
@@ -466,20 +468,24 @@ class DfsphSolver {
     }
   }
 
-  /// a_pressure_i = a_i(P) and v_i = v_base,i + dt a_pressure_i (the base: see solve()) for the
-  /// local fluid; the ghosts' velocities refreshed.
+  /// a_i(P) = - sum_j V_j (P_i + P_j) grad W_ij of local fluid particle i.
+  Vec<D> pressure_acceleration(const Particles<D>& p, const NeighbourList<D>& nl,
+                               const std::vector<double>& P, std::uint32_t i) const {
+    const double inv_rho0 = 1.0 / s_.rho0;
+    Vec<D> acc = Vec<D>::Zero();
+    nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
+      acc -= (p.m[j] * inv_rho0 * (P[i] + P[j]) * nl.g(k)) * Vec<D>(p.x[i] - p.x[j]);
+    });
+    return acc;
+  }
+
+  /// v_i = v_base,i + dt a_i(P) (the base: see solve()) for the local fluid; the ghosts'
+  /// velocities refreshed. a_i(P) itself is not kept (solve() recomputes the last one).
   void apply_pressure(StepContext<D>& ctx, const std::vector<double>& P, double dt, bool density) {
     auto& p = ctx.particles;
-    const auto& nl = ctx.neighbours;
-    const double inv_rho0 = 1.0 / s_.rho0;
-    size_for(a_pressure_, fluid_.size());
     for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
       const std::uint32_t i = fluid_[fi];
-      Vec<D> acc = Vec<D>::Zero();
-      nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
-        acc -= (p.m[j] * inv_rho0 * (P[i] + P[j]) * nl.g(k)) * Vec<D>(p.x[i] - p.x[j]);
-      });
-      a_pressure_[fi] = acc;
+      const Vec<D> acc = pressure_acceleration(p, ctx.neighbours, P, i);
       // The base velocity (see solve()), bitwise the p.v the predictor wrote.
       const Vec<D> base = density ? Vec<D>(v_start_[fi] + dt * p.a[i]) : v_start_[fi];
       p.v[i] = base + dt * acc;
@@ -524,7 +530,7 @@ class DfsphSolver {
   // per local fluid particle, indexed by its position fi in fluid_ (the walls need none).
   std::vector<std::uint32_t> fluid_;
   std::vector<double> alpha_, residual_;
-  std::vector<Vec<D>> v_start_, a_pressure_;
+  std::vector<Vec<D>> v_start_;
   std::vector<std::uint32_t> walls_;          ///< local walls with fluid partners
   std::vector<double> wall_den_, wall_body_;  ///< their sum_f W_bf, g . sum_f x_bf W_bf
   std::vector<std::size_t> wall_start_;       ///< walls_[w]'s W_bf: wall_w_[wall_start_[w]..]

@@ -100,18 +100,26 @@ class PcisphPressure : public Phase<D> {
       return;
     }
     const double d = delta(dt);
-    // p.a holds the non-pressure acceleration throughout the loop (only a_pres_ changes).
-    a_pres_.assign(n, Vec<D>::Zero());
+    // p.a holds the non-pressure acceleration throughout the loop. The pressure acceleration
+    // a_p (step 4 of the last pass) is not kept: each pass computes it from the pressure the
+    // last pass left (a_p = 0 in the first), as the particle's prediction needs it, and the
+    // end adds it to p.a. The same sums of the same values as keeping it (24 B per particle).
     for (std::size_t i = 0; i < n; ++i) p.p[i] = 0.0;  // the paper's start (see the header)
 
     int iterations = 0;
     double error = std::numeric_limits<double>::infinity();
     while ((error > s_.density_error || iterations < s_.min_iterations) &&
            iterations < s_.max_iterations) {
-      // 1. Predicted displacement x* - x; boundary particles stay where they are.
-      for (std::size_t i = 0; i < n; ++i)
-        p.dr[i] = p.kind[i] == Kind::Fluid ? Vec<D>(dt * (p.v[i] + dt * (p.a[i] + a_pres_[i])))
-                                           : Vec<D>::Zero();
+      // 1. (with 4. of the last pass) Predicted displacement x* - x; boundary particles stay
+      // where they are.
+      for (std::size_t i = 0; i < n; ++i) {
+        if (p.kind[i] != Kind::Fluid) {
+          p.dr[i] = Vec<D>::Zero();
+          continue;
+        }
+        const Vec<D> a_pres = iterations > 0 ? pressure_acceleration(p, ctx, i) : Vec<D>::Zero();
+        p.dr[i] = dt * (p.v[i] + dt * (p.a[i] + a_pres));
+      }
       ctx.refresh_ghosts({Field::Displacement});
 
       // 2.-3. Predicted density, its error and the pressure correction.
@@ -126,14 +134,12 @@ class PcisphPressure : public Phase<D> {
       ctx.refresh_ghosts({Field::Pressure});  // fluid p, which the walls extrapolate
       wall_pressure(p, ctx);
       ctx.refresh_ghosts({Field::Pressure});  // wall p, for the force
-
-      // 4. Pressure acceleration at the current positions.
-      pressure_acceleration(p, ctx);
+      // 4. The pressure acceleration at the current positions: in the next pass's 1. or below.
       ++iterations;
     }
 
     for (std::size_t i = 0; i < n; ++i) {
-      if (p.kind[i] == Kind::Fluid) p.a[i] += a_pres_[i];
+      if (p.kind[i] == Kind::Fluid) p.a[i] += pressure_acceleration(p, ctx, i);
       p.rho[i] = density_at(p, ctx, i, /*predicted=*/false);  // output: rho at x
     }
     ctx.counters.max["pcisph_iterations"] = iterations;
@@ -190,13 +196,13 @@ class PcisphPressure : public Phase<D> {
     for (int a = 0; a < D; ++a) g[a] = s_.gravity[a];
     extrapolated_wall_pressure(p, ctx.neighbours, ctx.kernel, s_.rho0, g);
   }
-  void pressure_acceleration(const Particles<D>& p, const StepContext<D>& ctx) {
-    symmetric_pressure_acceleration(p, ctx.neighbours, ctx.kernel, s_.rho0, a_pres_);
+  Vec<D> pressure_acceleration(const Particles<D>& p, const StepContext<D>& ctx,
+                               std::size_t i) const {
+    return symmetric_pressure_acceleration(p, ctx.neighbours, ctx.kernel, s_.rho0, i);
   }
 
   PcisphSettings s_;
   double grad_sum_;
-  std::vector<Vec<D>> a_pres_;  // per local particle, scratch kept between steps
 };
 
 }  // namespace hybridsph

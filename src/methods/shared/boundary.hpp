@@ -35,24 +35,29 @@ void extrapolated_wall_pressure(Particles<D>& p, const NeighbourList<D>& nl,
   }
 }
 
-/// a_i = -sum_j m_j (p_i + p_j) / rho0^2 grad W_ij for the local fluid (walls carry their
-/// pressure from extrapolated_wall_pressure()); `out` holds one entry per local particle.
+/// a_i = -sum_j m_j (p_i + p_j) / rho0^2 grad W_ij of local fluid particle i (walls carry their
+/// pressure from extrapolated_wall_pressure()).
+template <int D>
+Vec<D> symmetric_pressure_acceleration(const Particles<D>& p, const NeighbourList<D>& nl,
+                                       const SmoothingKernel<D>& W, double rho0, std::size_t i) {
+  const double inv_rho0_2 = 1.0 / (rho0 * rho0);
+  Vec<D> acc = Vec<D>::Zero();
+  nl.for_each(i, [&](std::uint32_t j, std::size_t) {
+    const Vec<D> xij = p.x[i] - p.x[j];
+    const double r = xij.norm();
+    if (r <= 0.0) return;
+    acc -= (p.m[j] * (p.p[i] + p.p[j]) * inv_rho0_2) * W.gradW(xij, r);
+  });
+  return acc;
+}
+
+/// The same for every local fluid particle; `out` holds one entry per local particle.
 template <int D>
 void symmetric_pressure_acceleration(const Particles<D>& p, const NeighbourList<D>& nl,
                                      const SmoothingKernel<D>& W, double rho0,
                                      std::vector<Vec<D>>& out) {
-  const double inv_rho0_2 = 1.0 / (rho0 * rho0);
-  for (std::size_t i = 0; i < p.n_local; ++i) {
-    if (p.kind[i] != Kind::Fluid) continue;
-    Vec<D> acc = Vec<D>::Zero();
-    nl.for_each(i, [&](std::uint32_t j, std::size_t) {
-      const Vec<D> xij = p.x[i] - p.x[j];
-      const double r = xij.norm();
-      if (r <= 0.0) return;
-      acc -= (p.m[j] * (p.p[i] + p.p[j]) * inv_rho0_2) * W.gradW(xij, r);
-    });
-    out[i] = acc;
-  }
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (p.kind[i] == Kind::Fluid) out[i] = symmetric_pressure_acceleration(p, nl, W, rho0, i);
 }
 
 /// Monaghan (1994, "Simulating free surface flows with SPH", J. Comput. Phys. 110, 399, eq.
