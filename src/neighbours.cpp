@@ -262,16 +262,19 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
 
 template <int D>
 void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKernel<D>& kernel,
-                              bool cache_w, bool cache_g, bool sum_density) {
+                              bool cache_w, bool cache_g, std::vector<double>* density) {
   const std::size_t nlocal = cand_offsets_.size() - 1;
   const double H = kernel.support();
   const double H2 = H * H;
   const Vec<D>* x = particles.x.data();
   const std::int16_t* code = cand_code_.data();
+  const bool sum_density = density != nullptr;
   const bool cache = cache_w || cache_g || sum_density;  // kernel values are evaluated
   const double* masses = particles.m.data();
   const double w0 = kernel.W(0.0);
-  if (sum_density && density_.size() != nlocal) std::vector<double>(nlocal).swap(density_);
+  if (sum_density && density->size() < nlocal)
+    throw std::invalid_argument("neighbour lists: the density array is shorter than the lists");
+  double* rho = sum_density ? density->data() : nullptr;
   const std::size_t total = n_candidates_;
   const std::size_t most = most_;  // the most candidates of one particle
   if (r2_.size() < most && cache) {
@@ -339,7 +342,7 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
           for (std::size_t k = 0; k < m; ++k)
             sum += masses[out_index[start + k]] *
                    static_cast<double>(static_cast<PairReal>(w_scratch_[k]));
-          density_[i] = sum;
+          rho[i] = sum;
         }
       } else {
         decode(i, code, begin, end, [&](std::uint32_t j) {
@@ -362,7 +365,6 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
   }
   if (!cache_w) release(w_);
   if (!cache_g) release(g_);
-  if (!sum_density) release(density_);
   cached_w_ = cache_w;
   cached_g_ = cache_g;
   summed_density_ = sum_density;
@@ -379,8 +381,8 @@ template <int D>
 std::size_t NeighbourList<D>::bytes() const {
   return capacity_bytes(cand_offsets_) + capacity_bytes(cand_code_) + capacity_bytes(x_build_) +
          capacity_bytes(offsets_) + capacity_bytes(index_) + capacity_bytes(w_) +
-         capacity_bytes(g_) + capacity_bytes(density_) + capacity_bytes(r2_) +
-         capacity_bytes(w_scratch_) + capacity_bytes(g_scratch_);
+         capacity_bytes(g_) + capacity_bytes(r2_) + capacity_bytes(w_scratch_) +
+         capacity_bytes(g_scratch_);
 }
 
 template <int D>

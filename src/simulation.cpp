@@ -1126,7 +1126,7 @@ class Simulation {
       if (lists_valid(step, moved)) {
         rebuilt_ = true;
         timers_.time(t_select, [&] {
-          neighbours_.select(particles_, kernel_, cache_w_, cache_g_, sum_density_);
+          neighbours_.select(particles_, kernel_, cache_w_, cache_g_, summed_density());
         });
         pairs_ += static_cast<double>(neighbours_.total_pairs());
         track_memory();
@@ -1156,7 +1156,7 @@ class Simulation {
       timers_.time(t_halo, [&] { halo_->refresh(particles_, step_fields_); });
     }
     timers_.time(t_select, [&] {
-      neighbours_.select(particles_, kernel_, cache_w_, cache_g_, sum_density_);
+      neighbours_.select(particles_, kernel_, cache_w_, cache_g_, summed_density());
     });
     pairs_ += static_cast<double>(neighbours_.total_pairs());
     track_memory();
@@ -1351,6 +1351,8 @@ class Simulation {
       sum_density_ = sum_density_ || phase->summed_density();
     }
   }
+  /// Where select() sums the density when a phase reads it: the particles' rho.
+  std::vector<double>* summed_density() { return sum_density_ ? &particles_.rho : nullptr; }
   // --- end of the neighbour search -----------------------------------------------------------
 
   void set_up_domain() {

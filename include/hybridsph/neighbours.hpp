@@ -9,8 +9,8 @@
 //  * pairs (select()): every step, the candidates closer than the support at the current
 //    positions, in the candidates' order, with W and dW/dr / r cached per pair when a phase
 //    reuses them. offset/index/w/g/for_each describe these pairs. When the only reader of W
-//    is the summation density, select() sums it instead (density()): 8 B per particle instead
-//    of 4 B per pair.
+//    is the summation density, select() sums it instead, straight into the caller's array
+//    (the particles' rho): no W per pair, and no copy of the density kept by the list.
 // A pair that is within the support now was within support + skin at the build (each partner
 // moved at most skin / 2), so the pairs are exactly those a fresh search would find.
 //
@@ -62,11 +62,13 @@ class NeighbourList {
   }
 
   /// The pairs of this step: the candidates closer than the kernel's support at the current
-  /// positions, with W(r) cached when `cache_w` and dW/dr / r when `cache_g`. With
-  /// `sum_density`, also density(i) = m_i W(0) + sum_j m_j W_ij over the pairs in list order,
-  /// each W rounded to PairReal first: bitwise the sum a loop over the cached W would make.
+  /// positions, with W(r) cached when `cache_w` and dW/dr / r when `cache_g`. With `density`
+  /// (at least one entry per local particle; the simulation passes the particles' rho, which
+  /// select() does not read), also (*density)[i] = m_i W(0) + sum_j m_j W_ij over the pairs in
+  /// list order, each W rounded to PairReal first: bitwise the sum a loop over the cached W
+  /// would make.
   void select(const Particles<D>& particles, const SmoothingKernel<D>& kernel, bool cache_w,
-              bool cache_g, bool sum_density = false);
+              bool cache_g, std::vector<double>* density = nullptr);
 
   /// Largest distance a local particle has moved since the last build() (this rank only).
   /// Only fluid particles move (the integrator and every phase leave walls in place), so only
@@ -92,8 +94,6 @@ class NeighbourList {
   std::uint32_t index(std::size_t k) const { return index_[k]; }
   double w(std::size_t k) const { return static_cast<double>(w_[k]); }
   double g(std::size_t k) const { return static_cast<double>(g_[k]); }
-  /// With select(..., sum_density): the summation density of local particle i.
-  double density(std::size_t i) const { return density_[i]; }
 
   /// Calls f(j, k) for every pair k of particle i (neighbour j), in list order: the one pair
   /// loop of the code, so that sums keep the order the determinism rule needs.
@@ -109,6 +109,7 @@ class NeighbourList {
   std::size_t total_candidates() const { return n_candidates_; }
   bool cached_w() const { return cached_w_; }
   bool cached_g() const { return cached_g_; }
+  /// Whether the last select() summed the density (into the array it was given).
   bool summed_density() const { return summed_density_; }
   /// Frees this step's pairs (index, W, dW/dr / r; the offsets and counts stay) once no phase
   /// reads them any more: the next select() rebuilds them. The candidates stay.
@@ -134,7 +135,6 @@ class NeighbourList {
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> index_;
   std::vector<PairReal> w_, g_;
-  std::vector<double> density_;                     ///< per local particle, with sum_density
   std::vector<double> r2_, w_scratch_, g_scratch_;  ///< one particle's r^2, W, dW/dr / r
   std::size_t last_pairs_ = 0;                      ///< the pair count of the last select()
   bool cached_w_ = false, cached_g_ = false, summed_density_ = false;

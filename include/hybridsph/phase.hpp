@@ -97,7 +97,7 @@ class Phase {
   virtual bool cached_w() const { return true; }
   virtual bool cached_g() const { return true; }
   /// Whether the phase reads the summation density the neighbour list makes as it selects the
-  /// pairs (NeighbourList::density, through summation_density()) at the step's positions. A
+  /// pairs (into the particles' rho, NeighbourList::select) at the step's positions. A
   /// phase that reads W only for that sum says so instead of cached_w(). Default: no.
   virtual bool summed_density() const { return false; }
   /// Called once after the scene is set up and before the first step (e.g. calibration).

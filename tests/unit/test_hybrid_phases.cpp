@@ -154,8 +154,7 @@ TEST(HybridDensityTest, ZeroDisplacementIsSummationDensity) {
   DisplacementDensity<2> density(1.5);
   density.run(ctx);
   std::vector<double> reference(rig.p.size());
-  rig.nl.select(rig.p, rig.W, /*cache_w=*/true, /*cache_g=*/true, /*sum_density=*/true);
-  summation_density(rig.p, rig.nl, reference);
+  rig.nl.select(rig.p, rig.W, /*cache_w=*/true, /*cache_g=*/true, &reference);
   // The reference sums the list's W, rounded to PairReal (float by default): each
   // positive term within half an ulp, 2^-24 relative, so the sum too (plus double rounding).
   const double tol = 0.5 * std::numeric_limits<PairReal>::epsilon() + 1e-12;

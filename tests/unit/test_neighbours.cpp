@@ -123,7 +123,8 @@ TEST(NeighbourTest, LongIndexStepsBetweenCandidatesAreExact) {
   const SmoothingKernel<2> W(KernelKind::Cubic, H);
   NeighbourList<2> nl;
   nl.build(p, grid, H + skin, /*wall_lists=*/true);
-  nl.select(p, W, /*cache_w=*/false, /*cache_g=*/false, /*sum_density=*/true);
+  std::vector<double> density(static_cast<std::size_t>(n));
+  nl.select(p, W, /*cache_w=*/false, /*cache_g=*/false, &density);
   ASSERT_TRUE(nl.summed_density());
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < static_cast<std::size_t>(n); i += n / 300) {
@@ -136,7 +137,7 @@ TEST(NeighbourTest, LongIndexStepsBetweenCandidatesAreExact) {
     for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j)
       if (j != i && (p.x[i] - p.x[j]).norm() < H) expected.insert(static_cast<std::uint32_t>(j));
     EXPECT_EQ(found, expected) << "particle " << i;
-    EXPECT_NEAR(nl.density(i), rho, 1e-12 * rho) << "particle " << i;
+    EXPECT_NEAR(density[i], rho, 1e-12 * rho) << "particle " << i;
     pairs += expected.size();
   }
   EXPECT_GT(pairs, 300u);  // the test really has neighbours

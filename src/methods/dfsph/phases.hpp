@@ -223,7 +223,7 @@ class DfsphSolver {
   void divergence_phase(StepContext<D>& ctx) {
     auto& p = ctx.particles;
     list_fluid(p);
-    summation_density(p, ctx.neighbours, p.rho);
+    check_summed_density(ctx.neighbours);  // p.rho: the summation density
     factors(p, ctx.neighbours);
     ExactErrorSum compression;  // the state's average compression (actual, not predicted)
     for (const std::uint32_t i : fluid_) compression.add(p.rho[i] / s_.rho0 - 1.0);

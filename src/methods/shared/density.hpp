@@ -9,15 +9,14 @@
 
 namespace hybridsph {
 
-/// rho_i = sum_j m_j W_ij over fluid and walls (including i itself): the sum the neighbour
-/// list's select() made in list order as it selected the pairs. The calling phase declares
-/// Phase::summed_density().
+/// rho_i = sum_j m_j W_ij over fluid and walls (including i itself) is in the particles' rho:
+/// the neighbour list's select() summed it in list order as it selected the pairs, straight
+/// into p.rho (the list keeps no copy: 8 B per particle, issue 8). The calling phase declares
+/// Phase::summed_density(); this checks that the list summed it.
 template <int D>
-void summation_density(const Particles<D>& p, const NeighbourList<D>& nl,
-                       std::vector<double>& rho) {
+void check_summed_density(const NeighbourList<D>& nl) {
   if (!nl.summed_density())
-    throw std::logic_error("summation_density: the phase must declare summed_density()");
-  for (std::size_t i = 0; i < p.n_local; ++i) rho[i] = nl.density(i);
+    throw std::logic_error("summation density: the phase must declare summed_density()");
 }
 
 }  // namespace hybridsph

@@ -39,7 +39,7 @@ class TaitPressure : public Phase<D> {
   FieldSet refresh_after() const override { return {Field::Density, Field::Pressure}; }
   void run(StepContext<D>& ctx) override {
     auto& p = ctx.particles;
-    summation_density(p, ctx.neighbours, p.rho);
+    check_summed_density(ctx.neighbours);  // p.rho: the summation density
     for (std::size_t i = 0; i < p.n_local; ++i)
       p.p[i] = p.kind[i] == Kind::Fluid ? eos_(p.rho[i]) : 0.0;
   }
