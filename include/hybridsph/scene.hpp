@@ -48,12 +48,13 @@ Resolved resolve_numbers(const Case& c);
 /// without generating it: cheap for any size, used to refuse a scene before anything is allocated.
 double estimate_particles(const Case& c);
 
-/// Memory per particle (fluid or wall) of a run: peak resident set net of the process's
-/// baseline, measured on the 3D dam break at 96,350 particles (docs/benchmarks.md, "Memory per
-/// particle"): 490 (WCSPH) to 564 B (DFSPH, the hybrid's eos reading) on the initial lattice,
-/// WCSPH 504 B later in the flow; rounded up to 600 B. The estimate behind the memory check
-/// of a run (--max-memory).
-inline constexpr double kBytesPerParticle = 600.0;
+/// Memory per particle (fluid or wall) of a run: the largest peak resident set per particle,
+/// gross (the process's baseline included), measured on the 3D dam break (docs/benchmarks.md,
+/// "Sixth pass"): the hybrid's paper reading, 984 B at 96,350 particles (a quarter of it the
+/// baseline) and 733 B at 537,728 (every other method and reading 391-585 B there); 1,000 B
+/// leaves +36 % at the larger size for the pairs that the flow adds later. The estimate behind
+/// the memory check of a run (--max-memory).
+inline constexpr double kBytesPerParticle = 1000.0;
 
 /// Warnings about resolved numbers (a fixed dt above the CFL step), formatted like the parser's.
 std::vector<std::string> resolved_warnings(const Case& c, const Resolved& r);
