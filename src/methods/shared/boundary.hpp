@@ -41,13 +41,16 @@ template <int D>
 Vec<D> symmetric_pressure_acceleration(const Particles<D>& p, const NeighbourList<D>& nl,
                                        const SmoothingKernel<D>& W, double rho0, std::size_t i) {
   const double inv_rho0_2 = 1.0 / (rho0 * rho0);
-  Vec<D> acc = Vec<D>::Zero();
+  Vec<D> sum = Vec<D>::Zero();
   nl.for_each(i, [&](std::uint32_t j, std::size_t) {
     const Vec<D> xij = p.x[i] - p.x[j];
     const double r = xij.norm();
     if (r <= 0.0) return;
-    acc -= (p.m[j] * (p.p[i] + p.p[j]) * inv_rho0_2) * W.gradW(xij, r);
+    sum -= (p.m[j] * (p.p[i] + p.p[j]) * inv_rho0_2) * W.gradW(xij, r);
   });
+  // Summed in a local, copied once: summing into the returned object itself (the caller's
+  // return slot, in memory) made GCC load and store it for every pair (+9 % instructions).
+  const Vec<D> acc = sum;
   return acc;
 }
 
