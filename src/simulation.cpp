@@ -1140,7 +1140,9 @@ class Simulation {
           rebalance();
           next_balance_ = step + kBalanceInterval;
         }
-        remove_escaped(step);
+        // Only when the watchdog saw an escaped particle (the rebuild it forced): no collective
+        // at the other rebuilds.
+        if (state_.rebuild_due) remove_escaped(step);
         halo_->migrate(particles_);
         if (step >= next_sort_) {
           sort_by_cell();
@@ -1164,7 +1166,8 @@ class Simulation {
 
   /// Removes the fluid particles that left the domain (watchdog_key() kEscaped: past the
   /// margin, not through a wall (exit_of()), finite and within the speed bound),
-  /// at a list rebuild, before migration: the one point of a step where particles leave. The
+  /// at the list rebuild the watchdog's finding forced (LoopState::rebuild_due: the step after
+  /// it), before migration: the one point of a step where particles leave. The
   /// decision reads only each particle's own state, so every rank count removes the same
   /// particles on the same step. The removed records are gathered on every rank and booked in
   /// id order (LoopState::removed_budget); the remaining fluid ids are renumbered to stay
