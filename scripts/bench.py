@@ -270,14 +270,25 @@ def splishsplash_worker(method, end, out, max_error=None):
 # --------------------------------------------------------------------------------------------
 # Runs
 # --------------------------------------------------------------------------------------------
-def timed(cmd, out, env=None):
-    """Runs cmd under /usr/bin/time; returns (max RSS in bytes, user + sys seconds). The time
-    file sits next to `out`, not in it (hybridsph refuses an output folder holding other
-    files)."""
+def start_timed(cmd, out, env=None):
+    """Starts cmd under /usr/bin/time; returns (the process, its time file). The time file sits
+    next to `out`, not in it (hybridsph refuses an output folder holding other files)."""
     tfile = os.path.normpath(out) + ".time.txt"
-    subprocess.run(["/usr/bin/time", "-f", "%M %U %S", "-o", tfile] + cmd, env=env, check=True)
+    return subprocess.Popen(["/usr/bin/time", "-f", "%M %U %S", "-o", tfile] + cmd, env=env), tfile
+
+
+def read_time(tfile):
+    """(max RSS in bytes, user + sys seconds) from start_timed()'s time file."""
     rss_kb, user, sys_s = open(tfile).read().split()[-3:]
     return int(rss_kb) * 1024, float(user) + float(sys_s)
+
+
+def timed(cmd, out, env=None):
+    """Runs cmd under /usr/bin/time to its end (an error if it fails); returns read_time()."""
+    proc, tfile = start_timed(cmd, out, env)
+    if proc.wait() != 0:
+        raise subprocess.CalledProcessError(proc.returncode, cmd)
+    return read_time(tfile)
 
 
 def hybridsph_densities(out):
@@ -551,16 +562,6 @@ FLOW_PAIRS = [
      ["method.density_error=0.001", "time.cfl=0.4"], None),
 ]
 FLOW_BEGIN, FLOW_END = "<!-- bench.py --flow: begin -->", "<!-- bench.py --flow: end -->"
-
-
-def start_timed(cmd, out, env):
-    tfile = os.path.normpath(out) + ".time.txt"
-    return subprocess.Popen(["/usr/bin/time", "-f", "%M %U %S", "-o", tfile] + cmd, env=env), tfile
-
-
-def read_time(tfile):
-    rss_kb, user, sys_s = open(tfile).read().split()[-3:]
-    return int(rss_kb) * 1024, float(user) + float(sys_s)
 
 
 def flow_row(code, label, r):

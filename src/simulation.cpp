@@ -907,11 +907,19 @@ class Simulation {
   /// for those walls the second minus 1/2 is the face distance overestimated by at most
   /// sqrt((d + 1/2)^2 + 1/4) - (d + 1/2) <= 0.21 (a particle between two wall columns); it also
   /// covers walls that are not domain faces (obstacles).
+  /// The walls' extent on axis j: the domain box, widened beyond each walled side by the
+  /// walls' depth plus a spacing to spare (a particle above an open tank's side wall lies
+  /// beside no wall). wall_gap() and exit_of() test "beside a wall" with it.
+  std::array<double, 2> walls_extent(int j) const {
+    const double thick = (wall_layers(case_) + 1) * case_.dx;
+    return {case_.domain.lo[j] - (case_.walls.sides[2 * j] ? thick : 0.0),
+            case_.domain.hi[j] + (case_.walls.sides[2 * j + 1] ? thick : 0.0)};
+  }
+
   std::array<double, 2> wall_gap(std::size_t i) const {
     constexpr double kInf = std::numeric_limits<double>::infinity();
     const Vec<D>& x = particles_.x[i];
     const double dx = case_.dx;
-    const double thick = (wall_layers(case_) + 1) * dx;  // the walls' depth, a spacing to spare
     double face = kInf;
     for (int k = 0; k < D; ++k)
       for (int side = 0; side < 2; ++side) {
@@ -919,8 +927,7 @@ class Simulation {
         bool within = true;
         for (int j = 0; j < D; ++j) {
           if (j == k) continue;
-          const double lo = case_.domain.lo[j] - (case_.walls.sides[2 * j] ? thick : 0.0);
-          const double hi = case_.domain.hi[j] + (case_.walls.sides[2 * j + 1] ? thick : 0.0);
+          const auto [lo, hi] = walls_extent(j);
           within = within && x[j] >= lo && x[j] <= hi;
         }
         if (within)
@@ -939,9 +946,8 @@ class Simulation {
   /// beyond the domain box on each non-periodic axis). `side`: -1 within the margin everywhere,
   /// else a side it is past by more than the margin (2 * axis + 0 for low, + 1 for high).
   /// `through_wall`: it is past the margin of a walled side and lies within the walls' extent
-  /// on every other axis (the walls' depth plus a spacing beyond a walled side, the domain's
-  /// edge on an open one: wall_gap()'s notion), so it went through that wall; `side` is then
-  /// that wall's. Otherwise it left through an open side (no wall, not periodic), or went over
+  /// on every other axis (walls_extent(), as wall_gap()), so it went through that wall; `side` is
+  /// then that wall's. Otherwise it left through an open side (no wall, not periodic), or went over
   /// a wall's top and fell outside it: it escaped (removed, remove_escaped()).
   struct Exit {
     int side = -1;
@@ -949,7 +955,6 @@ class Simulation {
   };
   Exit exit_of(const Vec<D>& x) const {
     const auto& walled = case_.walls.sides;
-    const double thick = (wall_layers(case_) + 1) * case_.dx;  // as in wall_gap()
     Exit e;
     for (int k = 0; k < D; ++k) {
       if (case_.periodic[k]) continue;
@@ -962,8 +967,8 @@ class Simulation {
         bool within = true;
         for (int j = 0; j < D; ++j) {
           if (j == k || case_.periodic[j]) continue;
-          within = within && x[j] >= grid_.lo()[j] - (walled[2 * j] ? thick : 0.0) &&
-                   x[j] <= grid_.hi()[j] + (walled[2 * j + 1] ? thick : 0.0);
+          const auto [lo, hi] = walls_extent(j);
+          within = within && x[j] >= lo && x[j] <= hi;
         }
         if (within) e = {2 * k + s, true};
       }
