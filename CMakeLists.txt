@@ -16,6 +16,18 @@ option(HYBRIDSPH_TESTS "Build the tests" ON)
 # default, half the memory of the pairs) or double; positions and sums are double either way.
 # docs/benchmarks.md, "Float or double", has the measurement behind the default.
 option(HYBRIDSPH_PAIR_DOUBLE "Cache per-pair kernel values in double instead of float" OFF)
+# Code for the building machine's CPU (-march=native: AVX2 where it has it), ~15 % less CPU time
+# on the 3D DFSPH dam break here (docs/benchmarks.md, "Built for the machine"). OFF for a binary
+# that must run on other CPUs too (a cluster whose login node builds for different compute
+# nodes). No contraction of a * b + c into a fused multiply-add in either build
+# (-ffp-contract=off; GCC contracts by default where the CPU has FMA): each operation rounds as
+# written, so the native build's results are bitwise those of the portable one (checked on the
+# 3D dam break with every method), and a test's numbers do not move with the machine's ISA.
+option(HYBRIDSPH_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+add_compile_options(-ffp-contract=off)
+if(HYBRIDSPH_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # --- dependencies: all from Debian's packages, none vendored ---------------------------
 find_package(MPI REQUIRED COMPONENTS C CXX)

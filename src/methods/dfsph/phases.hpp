@@ -145,10 +145,16 @@ class ExactErrorSum {
  public:
   static constexpr int kBits = 32;
   static constexpr double kCap = 1.0;
+  static constexpr double kScale = 4294967296.0;  ///< 2^kBits
+  static_assert(kBits == 32);
 
   void add(double e) {
-    const double c = std::min(std::max(e, 0.0), kCap);
-    sum_[0] += static_cast<std::int64_t>(std::llround(std::ldexp(c, kBits)));
+    // llround(ldexp(c, kBits)) without the two library calls (2 % of a DFSPH run): the scaling
+    // by a power of two is exact, and so is y - floor(y) for 0 <= y <= 2^32, so rounding half
+    // up gives llround's integer bit for bit.
+    const double y = std::min(std::max(e, 0.0), kCap) * kScale;
+    const auto t = static_cast<std::int64_t>(y);
+    sum_[0] += y - static_cast<double>(t) >= 0.5 ? t + 1 : t;
     sum_[1] += 1;
     max_ = std::max(max_, e);
   }
@@ -224,7 +230,6 @@ class DfsphSolver {
     auto& p = ctx.particles;
     list_fluid(p);
     check_summed_density(ctx.neighbours);  // p.rho: the summation density
-    factors(p, ctx.neighbours);
     ExactErrorSum compression;  // the state's average compression (actual, not predicted)
     for (const std::uint32_t i : fluid_) compression.add(p.rho[i] / s_.rho0 - 1.0);
     compression.reduce(ctx.comm);
@@ -328,26 +333,6 @@ class DfsphSolver {
     a.resize(n);
   }
 
-  /// alpha_ of every local fluid particle (0 for a particle without neighbours).
-  void factors(const Particles<D>& p, const NeighbourList<D>& nl) {
-    const double inv_rho0 = 1.0 / s_.rho0;
-    size_for(alpha_, fluid_.size());
-    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
-      const std::uint32_t i = fluid_[fi];
-      const double Vi = p.m[i] * inv_rho0;
-      Vec<D> sum = Vec<D>::Zero();
-      double sum_sq = 0.0;
-      nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
-        const Vec<D> g = (p.m[j] * inv_rho0 * nl.g(k)) * Vec<D>(p.x[i] - p.x[j]);  // V_j grad W
-        sum += g;
-        if (p.kind[j] == Kind::Fluid)
-          sum_sq += Vi * p.m[j] * inv_rho0 * (nl.g(k) * nl.g(k)) * (p.x[i] - p.x[j]).squaredNorm();
-      });
-      const double denom = sum.squaredNorm() + sum_sq;
-      alpha_[fi] = denom > 0.0 ? 1.0 / denom : 0.0;
-    }
-  }
-
   /// One solver: Jacobi iterations on P (p.p or p.p_div, in Pa on entry and exit) with the
   /// velocity recomputed from the base velocity (p.v on entry) and the accumulated P.
   Result solve(StepContext<D>& ctx, bool density, double dt, double warm_scale) {
@@ -361,8 +346,13 @@ class DfsphSolver {
     // kept in v_start_ (free until density_phase()). apply_pressure() forms it.
     if (!density) keep_velocity(p);
 
-    // Warm start where the base velocity compresses (SPlisHSPlasH's warmstart*Solve).
-    residuals(ctx, density, dt);
+    // Warm start where the base velocity compresses (SPlisHSPlasH's warmstart*Solve). The
+    // divergence solve's first residual loop also sums the factors alpha_ (one pair loop less
+    // per step than a loop of their own; the density solve of the step reuses them).
+    if (density)
+      residuals(ctx, true, dt);
+    else
+      residuals</*kFactors=*/true>(ctx, false, dt);
     const double warm = s_.warm_start * warm_scale / s_.rho0;
     for (std::size_t i = 0; i < n; ++i)  // walls 0; wall_pressure() sets those near fluid
       if (p.kind[i] != Kind::Fluid) P[i] = 0.0;
@@ -392,6 +382,9 @@ class DfsphSolver {
     // The density solve's a(P) to p.a: recomputed from the P of the last apply_pressure() (P
     // has not changed since, on any particle), bitwise the a(P) that pass found. One more pair
     // loop per step instead of 24 B per fluid particle kept through both solves (issue 8).
+    // (a = (v - v_start) / dt, no pair loop, agrees to rounding, but the tank of
+    // DfsphTest.HydrostaticTank is sensitive to rounding: its bottom pressure at t = 0.3 s went
+    // from -1.2 % to -2.3 % of hydrostatic with it, docs/method.md "DFSPH"; not kept.)
     if (density)
       for (const std::uint32_t i : fluid_) p.a[i] += pressure_acceleration(p, ctx.neighbours, P, i);
     for (std::size_t i = 0; i < n; ++i) P[i] *= s_.rho0;  // back to Pa
@@ -494,20 +487,36 @@ class DfsphSolver {
   }
 
   /// residual_i of every local fluid particle at the current velocities (see the header), and
-  /// the global error.
+  /// the global error. With kFactors, the same pair loop also sets alpha_ of every local fluid
+  /// particle (0 for a particle without neighbours; see the header).
+  template <bool kFactors = false>
   ExactErrorSum residuals(StepContext<D>& ctx, bool density, double dt) {
     const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double inv_rho0 = 1.0 / s_.rho0;
     size_for(residual_, fluid_.size());
+    if constexpr (kFactors) size_for(alpha_, fluid_.size());
     ExactErrorSum error;
     for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
       const std::uint32_t i = fluid_[fi];
-      double div = 0.0;
+      const double Vi = p.m[i] * inv_rho0;
+      double div = 0.0, sum_sq = 0.0;
+      Vec<D> sum = Vec<D>::Zero();
       nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
+        const Vec<D> xij = p.x[i] - p.x[j];
+        const double vg = p.m[j] * inv_rho0 * nl.g(k);  // V_j grad W_ij = vg x_ij
         // Walls at rest: their v is exactly 0, so v_i - v_b = v_i without a branch per pair.
-        div += p.m[j] * inv_rho0 * nl.g(k) * Vec<D>(p.v[i] - p.v[j]).dot(p.x[i] - p.x[j]);
+        div += vg * Vec<D>(p.v[i] - p.v[j]).dot(xij);
+        if constexpr (kFactors) {
+          sum += vg * xij;
+          if (p.kind[j] == Kind::Fluid)
+            sum_sq += Vi * p.m[j] * inv_rho0 * (nl.g(k) * nl.g(k)) * xij.squaredNorm();
+        }
       });
+      if constexpr (kFactors) {
+        const double denom = sum.squaredNorm() + sum_sq;
+        alpha_[fi] = denom > 0.0 ? 1.0 / denom : 0.0;
+      }
       double r;
       if (density) {
         r = std::max(p.rho[i] * inv_rho0 + dt * div - 1.0, 0.0);
