@@ -267,30 +267,57 @@ class DfsphSolver {
   };
 
   /// The next step's limit (settings: wall_range): the CFL estimate from the step's end
-  /// velocity v + dt a and its a, and for every fluid particle i and wall particle b with
-  /// closing speed u = -(v_i . x_ib) / r > 0 and r - dt u < 1.5 r0:
-  ///   dt <= max(wall_step r0, wall_approach (r - 0.75 r0)) / u,
-  /// i.e. the pair closes by at most wall_step r0 per step, or by the fraction wall_approach of
-  /// its distance to the force's core (the 0.75 r0 of issue 10's bound) when that is more.
+  /// velocity v + dt a and its a, and the wall limit on the straight path x_i + v t. With
+  /// A(r) = max(wall_step r0, wall_approach (r - 0.75 r0)), r_min fluid particle i's distance
+  /// to its nearest wall partner and R = r_min - A(r_min), the step is at most the time t_b at
+  /// which the path reaches |x_ib + v t| = R, for every wall partner b with closing speed
+  /// u = -(v . x_ib) / r > 0 and r - dt u < 1.5 r0 (the pairs of the limit before):
+  ///   t_b = (r^2 - R^2) / (r u + sqrt(r^2 u^2 - |v|^2 (r^2 - R^2))),
+  /// none where the path passes b farther than R (negative root). So within a step i's distance
+  /// to the nearest wall particle (the distance to the union of the force's cores, plus 0.75 r0)
+  /// shrinks by at most A(r_min). Head-on (v along x_bi) t_b = A(r) / u, the per-pair limit
+  /// before, and t_b is never shorter than it (r - A(r) grows with r, and r(t) is convex):
+  /// only the pairs the path passes sideways are relaxed, e.g. flow sliding along a wall
+  /// past the wall particles ahead at about its distance to the wall. No wall normal: each wall
+  /// particle is a sphere, so corners and obstacle edges are what their particles make them.
+  /// R <= 0 (i within wall_step r0 of a wall particle): the limit before, A(r) / u.
   double step_limit(const StepContext<D>& ctx, double dt) const {
     const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double r0 = s_.wall_range;
     const double closing = s_.wall_step * r0, core = kWallCore * r0;
+    const auto allowed = [&](double r) { return std::max(closing, s_.wall_approach * (r - core)); };
     double vmax = 0.0, amax = 0.0, limit = std::numeric_limits<double>::infinity();
+    std::vector<std::uint32_t> walls;  // one particle's wall partners, in list order
     for (const std::uint32_t i : fluid_) {
       const Vec<D> v = p.v[i] + dt * p.a[i];
       vmax = std::max(vmax, v.norm());
       amax = std::max(amax, p.a[i].norm());
       if (r0 <= 0.0) continue;
+      walls.clear();
+      double r2_min = std::numeric_limits<double>::infinity();
       nl.for_each(i, [&](std::uint32_t b, std::size_t) {
         if (p.kind[b] == Kind::Fluid) return;
+        walls.push_back(b);
+        r2_min = std::min(r2_min, (p.x[i] - p.x[b]).squaredNorm());
+      });
+      if (walls.empty()) continue;
+      const double r_min = std::sqrt(r2_min);
+      const double reach = r_min - allowed(r_min);  // R
+      const double v2 = v.squaredNorm();
+      for (const std::uint32_t b : walls) {
         const Vec<D> xib = p.x[i] - p.x[b];
         const double r = xib.norm();
-        const double u = r > 0.0 ? -v.dot(xib) / r : 0.0;
-        if (u > 0.0 && r - dt * u < 1.5 * r0)
-          limit = std::min(limit, std::max(closing, s_.wall_approach * (r - core)) / u);
-      });
+        const double s = -v.dot(xib);  // r u
+        if (s <= 0.0 || r <= 0.0 || r - dt * s / r >= 1.5 * r0) continue;
+        if (reach <= 0.0) {
+          limit = std::min(limit, allowed(r) * r / s);
+          continue;
+        }
+        const double c = r * r - reach * reach;  // >= 0: r >= r_min > R
+        const double disc = s * s - v2 * c;
+        if (disc >= 0.0) limit = std::min(limit, c / (s + std::sqrt(disc)));
+      }
     }
     const double h = s_.smoothing;
     if (vmax > 0.0) limit = std::min(limit, s_.cfl * h / vmax);
