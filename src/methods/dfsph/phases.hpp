@@ -57,16 +57,21 @@
 // room adds Monaghan's (1994) wall force (methods/shared/boundary.hpp) in the force hook, so
 // that it is one of the non-pressure forces v* includes, and the density phase limits the next
 // step (time_step_limit(); a phase's limit replaces the stepper's CFL estimate, so the CFL
-// estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too, from the step's end velocity):
-//   dt <= max(wall_step dx, wall_approach (r - 0.75 dx)) / u  for every fluid particle i
-//   closing in on a wall particle b at u = -(v_i . x_ib) / r > 0 with r - dt u < 1.5 dx,
-// so the force's stiff core (r < dx) is crossed in at least 1 / wall_step steps, and a pair
-// further out closes by at most the fraction wall_approach (0.2) of its distance to the core's
-// 0.75 dx (issue 10's bound); without any limit DFSPH's step (no sound speed) let a falling
-// sheet into the core in one step and the explicit update threw it out (thin sheet: diverged at
-// step 8). wall_approach 0 is the limit of 2026-12-17 (wall_step dx / u alone); 0.3 let the
-// thin sheet's energy rise by 2.8 %, 0.5 diverged (docs/method.md, "DFSPH's step limit"). The
-// limit is saved in checkpoints.
+// estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too, from the step's end velocity).
+// With A(r) = max(wall_step dx, wall_approach (r - 0.75 dx)) and r_min a fluid particle's
+// distance to its nearest wall particle, the step ends before the straight path x_i + v t comes
+// within r_min - A(r_min) of any wall particle b closing in on it (u = -(v_i . x_ib) / r > 0,
+// r - dt u < 1.5 dx): the distance to the nearest wall particle shrinks by at most A(r_min) per
+// step, so the force's stiff core (r < dx) is crossed in at least 1 / wall_step steps, and
+// further out the particle closes by at most the fraction wall_approach (0.2) of its distance to
+// the core's 0.75 dx (issue 10's bound). Head-on this is dt <= A(r) / u, the per-pair limit of
+// 2026-12-17, and it is never shorter than that; a pair the path passes sideways (fluid sliding
+// along a wall) limits less or not at all (2026-12-18, branch wallnormal: the 3D dam break at
+// density_error 1e-3 and cfl 0.4 took 923 steps instead of 1096). Without any limit DFSPH's
+// step (no sound speed) let a falling sheet into the core in one step and the explicit update
+// threw it out (thin sheet: diverged at step 8). wall_approach 0 is the limit of 2026-12-17
+// (wall_step dx / u alone); 0.3 let the thin sheet's energy rise by 2.8 %, 0.5 diverged
+// (docs/method.md, "DFSPH's step limit"). The limit is saved in checkpoints.
 //
 // Warm start (SPlisHSPlasH's USE_WARMSTART / USE_WARMSTART_V): each solver starts from half of
 // its last step's P, where that particle's residual at the base velocity is positive, else 0;
@@ -120,11 +125,11 @@ struct DfsphSettings {
   std::array<double, 3> gravity{0.0, 0.0, 0.0};  ///< body acceleration (wall pressure)
   double warm_start = 0.5;  ///< fraction of the last step's P each solver starts from
   double relaxation = 0.8;  ///< Jacobi relaxation omega (IISPH: 0.5; SPlisHSPlasH's DFSPH: 1)
-  /// With the wall force (range wall_range > 0): the next step is at most
-  /// max(wall_step, wall_approach (r / wall_range - kWallCore)) wall_range / u for every fluid
-  /// particle closing in on a wall particle at speed u within 1.5 wall_range (after the step),
-  /// so that the force's stiff core is resolved; then the CFL estimate cfl min(h / |v|,
-  /// sqrt(h / |a|)) is taken here too (a phase's limit replaces the stepper's).
+  /// With the wall force (range wall_range > 0): the next step is at most the time in which a
+  /// fluid particle's straight path comes max(wall_step, wall_approach (r_min / wall_range -
+  /// kWallCore)) wall_range closer to a wall particle than its nearest one, r_min, is now
+  /// (step_limit()), so that the force's stiff core is resolved; then the CFL estimate
+  /// cfl min(h / |v|, sqrt(h / |a|)) is taken here too (a phase's limit replaces the stepper's).
   double wall_range = 0.0;
   double wall_step = 0.05;
   double wall_approach = 0.2;  ///< 0: the pair's step is wall_step r0 / u alone
