@@ -57,16 +57,21 @@
 // room adds Monaghan's (1994) wall force (methods/shared/boundary.hpp) in the force hook, so
 // that it is one of the non-pressure forces v* includes, and the density phase limits the next
 // step (time_step_limit(); a phase's limit replaces the stepper's CFL estimate, so the CFL
-// estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too, from the step's end velocity):
-//   dt <= max(wall_step dx, wall_approach (r - 0.75 dx)) / u  for every fluid particle i
-//   closing in on a wall particle b at u = -(v_i . x_ib) / r > 0 with r - dt u < 1.5 dx,
-// so the force's stiff core (r < dx) is crossed in at least 1 / wall_step steps, and a pair
-// further out closes by at most the fraction wall_approach (0.2) of its distance to the core's
-// 0.75 dx (issue 10's bound); without any limit DFSPH's step (no sound speed) let a falling
-// sheet into the core in one step and the explicit update threw it out (thin sheet: diverged at
-// step 8). wall_approach 0 is the limit of 2026-12-17 (wall_step dx / u alone); 0.3 let the
-// thin sheet's energy rise by 2.8 %, 0.5 diverged (docs/method.md, "DFSPH's step limit"). The
-// limit is saved in checkpoints.
+// estimate cfl min(h / |v|, sqrt(h / |a|)) is taken here too, from the step's end velocity).
+// With A(r) = max(wall_step dx, wall_approach (r - 0.75 dx)) and r_min a fluid particle's
+// distance to its nearest wall particle, the step ends before the straight path x_i + v t comes
+// within r_min - A(r_min) of any wall particle b closing in on it (u = -(v_i . x_ib) / r > 0,
+// r - dt u < 1.5 dx): the distance to the nearest wall particle shrinks by at most A(r_min) per
+// step, so the force's stiff core (r < dx) is crossed in at least 1 / wall_step steps, and
+// further out the particle closes by at most the fraction wall_approach (0.2) of its distance to
+// the core's 0.75 dx (issue 10's bound). Head-on this is dt <= A(r) / u, the per-pair limit of
+// 2026-12-17, and it is never shorter than that; a pair the path passes sideways (fluid sliding
+// along a wall) limits less or not at all (2026-12-18, branch wallnormal: the 3D dam break at
+// density_error 1e-3 and cfl 0.4 took 923 steps instead of 1096). Without any limit DFSPH's
+// step (no sound speed) let a falling sheet into the core in one step and the explicit update
+// threw it out (thin sheet: diverged at step 8). wall_approach 0 is the limit of 2026-12-17
+// (wall_step dx / u alone); 0.3 let the thin sheet's energy rise by 2.8 %, 0.5 diverged
+// (docs/method.md, "DFSPH's step limit"). The limit is saved in checkpoints.
 //
 // Warm start (SPlisHSPlasH's USE_WARMSTART / USE_WARMSTART_V): each solver starts from half of
 // its last step's P, where that particle's residual at the base velocity is positive, else 0;
@@ -120,11 +125,11 @@ struct DfsphSettings {
   std::array<double, 3> gravity{0.0, 0.0, 0.0};  ///< body acceleration (wall pressure)
   double warm_start = 0.5;  ///< fraction of the last step's P each solver starts from
   double relaxation = 0.8;  ///< Jacobi relaxation omega (IISPH: 0.5; SPlisHSPlasH's DFSPH: 1)
-  /// With the wall force (range wall_range > 0): the next step is at most
-  /// max(wall_step, wall_approach (r / wall_range - kWallCore)) wall_range / u for every fluid
-  /// particle closing in on a wall particle at speed u within 1.5 wall_range (after the step),
-  /// so that the force's stiff core is resolved; then the CFL estimate cfl min(h / |v|,
-  /// sqrt(h / |a|)) is taken here too (a phase's limit replaces the stepper's).
+  /// With the wall force (range wall_range > 0): the next step is at most the time in which a
+  /// fluid particle's straight path comes max(wall_step, wall_approach (r_min / wall_range -
+  /// kWallCore)) wall_range closer to a wall particle than its nearest one, r_min, is now
+  /// (step_limit()), so that the force's stiff core is resolved; then the CFL estimate
+  /// cfl min(h / |v|, sqrt(h / |a|)) is taken here too (a phase's limit replaces the stepper's).
   double wall_range = 0.0;
   double wall_step = 0.05;
   double wall_approach = 0.2;  ///< 0: the pair's step is wall_step r0 / u alone
@@ -272,30 +277,57 @@ class DfsphSolver {
   };
 
   /// The next step's limit (settings: wall_range): the CFL estimate from the step's end
-  /// velocity v + dt a and its a, and for every fluid particle i and wall particle b with
-  /// closing speed u = -(v_i . x_ib) / r > 0 and r - dt u < 1.5 r0:
-  ///   dt <= max(wall_step r0, wall_approach (r - 0.75 r0)) / u,
-  /// i.e. the pair closes by at most wall_step r0 per step, or by the fraction wall_approach of
-  /// its distance to the force's core (the 0.75 r0 of issue 10's bound) when that is more.
+  /// velocity v + dt a and its a, and the wall limit on the straight path x_i + v t. With
+  /// A(r) = max(wall_step r0, wall_approach (r - 0.75 r0)), r_min fluid particle i's distance
+  /// to its nearest wall partner and R = r_min - A(r_min), the step is at most the time t_b at
+  /// which the path reaches |x_ib + v t| = R, for every wall partner b with closing speed
+  /// u = -(v . x_ib) / r > 0 and r - dt u < 1.5 r0 (the pairs of the limit before):
+  ///   t_b = (r^2 - R^2) / (r u + sqrt(r^2 u^2 - |v|^2 (r^2 - R^2))),
+  /// none where the path passes b farther than R (negative root). So within a step i's distance
+  /// to the nearest wall particle (the distance to the union of the force's cores, plus 0.75 r0)
+  /// shrinks by at most A(r_min). Head-on (v along x_bi) t_b = A(r) / u, the per-pair limit
+  /// before, and t_b is never shorter than it (r - A(r) grows with r, and r(t) is convex):
+  /// only the pairs the path passes sideways are relaxed, e.g. flow sliding along a wall
+  /// past the wall particles ahead at about its distance to the wall. No wall normal: each wall
+  /// particle is a sphere, so corners and obstacle edges are what their particles make them.
+  /// R <= 0 (i within wall_step r0 of a wall particle): the limit before, A(r) / u.
   double step_limit(const StepContext<D>& ctx, double dt) const {
     const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     const double r0 = s_.wall_range;
     const double closing = s_.wall_step * r0, core = kWallCore * r0;
+    const auto allowed = [&](double r) { return std::max(closing, s_.wall_approach * (r - core)); };
     double vmax = 0.0, amax = 0.0, limit = std::numeric_limits<double>::infinity();
+    std::vector<std::uint32_t> walls;  // one particle's wall partners, in list order
     for (const std::uint32_t i : fluid_) {
       const Vec<D> v = p.v[i] + dt * p.a[i];
       vmax = std::max(vmax, v.norm());
       amax = std::max(amax, p.a[i].norm());
       if (r0 <= 0.0) continue;
+      walls.clear();
+      double r2_min = std::numeric_limits<double>::infinity();
       nl.for_each(i, [&](std::uint32_t b, std::size_t) {
         if (p.kind[b] == Kind::Fluid) return;
+        walls.push_back(b);
+        r2_min = std::min(r2_min, (p.x[i] - p.x[b]).squaredNorm());
+      });
+      if (walls.empty()) continue;
+      const double r_min = std::sqrt(r2_min);
+      const double reach = r_min - allowed(r_min);  // R
+      const double v2 = v.squaredNorm();
+      for (const std::uint32_t b : walls) {
         const Vec<D> xib = p.x[i] - p.x[b];
         const double r = xib.norm();
-        const double u = r > 0.0 ? -v.dot(xib) / r : 0.0;
-        if (u > 0.0 && r - dt * u < 1.5 * r0)
-          limit = std::min(limit, std::max(closing, s_.wall_approach * (r - core)) / u);
-      });
+        const double s = -v.dot(xib);  // r u
+        if (s <= 0.0 || r <= 0.0 || r - dt * s / r >= 1.5 * r0) continue;
+        if (reach <= 0.0) {
+          limit = std::min(limit, allowed(r) * r / s);
+          continue;
+        }
+        const double c = r * r - reach * reach;  // >= 0: r >= r_min > R
+        const double disc = s * s - v2 * c;
+        if (disc >= 0.0) limit = std::min(limit, c / (s + std::sqrt(disc)));
+      }
     }
     const double h = s_.smoothing;
     if (vmax > 0.0) limit = std::min(limit, s_.cfl * h / vmax);
