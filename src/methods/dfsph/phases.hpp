@@ -150,11 +150,11 @@ class ExactErrorSum {
  public:
   static constexpr int kBits = 32;
   static constexpr double kCap = 1.0;
-  static constexpr double kScale = 4294967296.0;  ///< 2^kBits
-  static_assert(kBits == 32);
+  static constexpr double kScale = static_cast<double>(std::int64_t{1} << kBits);  ///< 2^kBits
 
   void add(double e) {
-    // llround(ldexp(c, kBits)) without the two library calls (2 % of a DFSPH run): the scaling
+    // llround(ldexp(c, kBits)) without the two library calls (1.4 % of a DFSPH run's
+    // instructions, docs/benchmarks.md "DFSPH's pair loops"): the scaling
     // by a power of two is exact, and so is y - floor(y) for 0 <= y <= 2^32, so rounding half
     // up gives llround's integer bit for bit.
     const double y = std::min(std::max(e, 0.0), kCap) * kScale;
@@ -416,7 +416,7 @@ class DfsphSolver {
     // loop per step instead of 24 B per fluid particle kept through both solves (issue 8).
     // (a = (v - v_start) / dt, no pair loop, agrees to rounding, but the tank of
     // DfsphTest.HydrostaticTank is sensitive to rounding: its bottom pressure at t = 0.3 s went
-    // from -1.2 % to -2.3 % of hydrostatic with it, docs/method.md "DFSPH"; not kept.)
+    // from +0.66 % to -2.31 % of hydrostatic with it, docs/method.md "DFSPH"; not kept.)
     if (density)
       for (const std::uint32_t i : fluid_) p.a[i] += pressure_acceleration(p, ctx.neighbours, P, i);
     for (std::size_t i = 0; i < n; ++i) P[i] *= s_.rho0;  // back to Pa
