@@ -378,6 +378,12 @@ void NeighbourList<D>::release_pairs() {
 }
 
 template <int D>
+void NeighbourList<D>::release_candidates() {
+  release(cand_code_);
+  release(cand_offsets_);
+}
+
+template <int D>
 std::size_t NeighbourList<D>::bytes() const {
   return capacity_bytes(cand_offsets_) + capacity_bytes(cand_code_) + capacity_bytes(x_build_) +
          capacity_bytes(offsets_) + capacity_bytes(index_) + capacity_bytes(w_) +

@@ -1140,6 +1140,10 @@ class Simulation {
     }
     rebuilt_ = !lists_valid(step, moved);
     if (rebuilt_) {
+      // The last step's lists are read no more (rebalance() reads the pair counts only): they
+      // leave room for the migration's and the sort's copies instead of adding to the peak.
+      neighbours_.release_pairs();
+      neighbours_.release_candidates();
       timers_.time(t_migrate, [&] {
         if (step >= next_balance_) {
           rebalance();

@@ -114,6 +114,11 @@ class NeighbourList {
   /// Frees this step's pairs (index, W, dW/dr / r; the offsets and counts stay) once no phase
   /// reads them any more: the next select() rebuilds them. The candidates stay.
   void release_pairs();
+  /// Frees the candidates too (their code and offsets; build positions, offsets and counts
+  /// stay): before a rebuild, whose migration and re-sort would outdate their indices anyway,
+  /// so that the old lists do not sit next to the migration's and the sort's copies of the
+  /// particle arrays (that was the peak of a DFSPH run, docs/benchmarks.md).
+  void release_candidates();
   /// Bytes the lists hold now (capacities of every array, scratch included).
   std::size_t bytes() const;
 
