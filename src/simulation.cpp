@@ -249,9 +249,11 @@ class Simulation {
     // A splash may rise out of an open tank: only a particle beyond the walls plus a support
     // radius plus a quarter of the domain's extent on that axis has escaped: through an open
     // side it is removed (remove_escaped()), next to a wall the watchdog stops the run.
-    for (int k = 0; k < D; ++k)
+    for (int k = 0; k < D; ++k) {
       watch_margin_[k] = resolved_.support + (c.walls.any() ? wall_layers(c) * c.dx : 0.0) +
                          0.25 * (c.domain.hi[k] - c.domain.lo[k]);
+      walls_extent_[k] = compute_walls_extent(k);
+    }
     if (rank_ == 0)
       for (const auto& w : resolved_warnings(c, resolved_)) std::fprintf(stderr, "%s\n", w.c_str());
     phases_ = build_phases<D>(c, resolved_);
@@ -910,7 +912,10 @@ class Simulation {
   /// The walls' extent on axis j: the domain box, widened beyond each walled side by the
   /// walls' depth plus a spacing to spare (a particle above an open tank's side wall lies
   /// beside no wall). wall_gap() and exit_of() test "beside a wall" with it.
-  std::array<double, 2> walls_extent(int j) const {
+  /// Set once (the constructor: the case's walls never move); the diagnostics read it for
+  /// every fluid particle every step.
+  std::array<double, 2> walls_extent(int j) const { return walls_extent_[j]; }
+  std::array<double, 2> compute_walls_extent(int j) const {
     const double thick = (wall_layers(case_) + 1) * case_.dx;
     return {case_.domain.lo[j] - (case_.walls.sides[2 * j] ? thick : 0.0),
             case_.domain.hi[j] + (case_.walls.sides[2 * j + 1] ? thick : 0.0)};
@@ -921,15 +926,14 @@ class Simulation {
     const Vec<D>& x = particles_.x[i];
     const double dx = case_.dx;
     double face = kInf;
+    std::array<bool, D> inside;  // within the walls' extent on that axis
+    for (int j = 0; j < D; ++j)
+      inside[j] = x[j] >= walls_extent_[j][0] && x[j] <= walls_extent_[j][1];
     for (int k = 0; k < D; ++k)
       for (int side = 0; side < 2; ++side) {
         if (!case_.walls.sides[2 * k + side]) continue;
         bool within = true;
-        for (int j = 0; j < D; ++j) {
-          if (j == k) continue;
-          const auto [lo, hi] = walls_extent(j);
-          within = within && x[j] >= lo && x[j] <= hi;
-        }
+        for (int j = 0; j < D; ++j) within = within && (j == k || inside[j]);
         if (within)
           face = std::min(face, side == 0 ? x[k] - case_.domain.lo[k] : case_.domain.hi[k] - x[k]);
       }
@@ -1692,8 +1696,9 @@ class Simulation {
   LoopState state_;
   std::string status_ = "completed", status_reason_;  ///< "diverged": the watchdog stopped it
   Vec<D> watch_margin_ = Vec<D>::Zero();  ///< watchdog: how far outside the domain, per axis
-  RemovalLine removal_line_;              ///< removals not reported yet (rank 0, print_removals())
-  double last_removal_line_ = -1;         ///< wall time of the last such line (-1: none yet)
+  std::array<std::array<double, 2>, D> walls_extent_{};  ///< walls_extent() per axis
+  RemovalLine removal_line_;       ///< removals not reported yet (rank 0, print_removals())
+  double last_removal_line_ = -1;  ///< wall time of the last such line (-1: none yet)
   StepCounters counters_;
   double pairs_ = 0.0;
   double list_bytes_ = 0.0, particle_bytes_ = 0.0;  ///< peaks (track_memory())
