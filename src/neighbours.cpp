@@ -7,6 +7,10 @@
 #include <stdexcept>
 #include <type_traits>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace hybridsph {
 
 namespace {
@@ -84,6 +88,86 @@ inline void decode(std::size_t i, const std::int16_t* code, std::size_t begin, s
   }
 }
 
+/// Rows of the candidate search read this many entries past their end (the AVX2 scan works
+/// on groups of four): the cell-ordered arrays carry that much padding.
+constexpr std::size_t kRowPad = 3;
+
+#if defined(__AVX2__)
+/// For each 4-bit mask, the byte shuffle that moves the selected 32-bit lanes to the front.
+struct CompressTable {
+  alignas(16) std::uint8_t control[16][16];
+  constexpr CompressTable() : control{} {
+    for (int m = 0; m < 16; ++m) {
+      int pos = 0;
+      for (int lane = 0; lane < 4; ++lane)
+        if ((m >> lane) & 1) {
+          for (int b = 0; b < 4; ++b)
+            control[m][4 * pos + b] = static_cast<std::uint8_t>(4 * lane + b);
+          ++pos;
+        }
+      for (int b = 4 * pos; b < 16; ++b) control[m][b] = 0x80;  // zero
+    }
+  }
+};
+constexpr CompressTable kCompress;
+#endif
+
+/// One row of the candidate search: writes to out, in row order, the index order[t] of every
+/// particle t < width of the row (positions xs[k][t]; with `fluid`, fluid[t] set) closer than
+/// sqrt(r2max) to xi, other than i; returns their count. The squared distance is summed over
+/// the axes in Eigen's squaredNorm() order ((d0^2 + d1^2) + d2^2) and compared with `<`, so
+/// both paths find bitwise the candidates a test on Vec<D> would. The arrays must hold kRowPad
+/// entries past the row, and out room for width + kRowPad entries.
+/// AVX2: four particles per test, the kept indices compressed with one byte shuffle (the
+/// candidate search was 12-15 % of a DFSPH run on the 3D dam break, rebuilt about every other
+/// step); otherwise one at a time, branch-free (about one in six is a candidate: a branch
+/// would mispredict too often).
+template <int D>
+std::size_t scan_row(const std::array<const double*, D>& xs, const std::uint32_t* order,
+                     const std::uint8_t* fluid, std::size_t width, const Vec<D>& xi,
+                     std::uint32_t i, double r2max, std::uint32_t* out) {
+  std::size_t found = 0;
+#if defined(__AVX2__)
+  const __m256d r2 = _mm256_set1_pd(r2max);
+  __m256d c[D];
+  for (int k = 0; k < D; ++k) c[k] = _mm256_set1_pd(xi[k]);
+  const __m128i self = _mm_set1_epi32(static_cast<int>(i));
+  for (std::size_t t = 0; t < width; t += 4) {
+    const __m256d d0 = _mm256_sub_pd(_mm256_loadu_pd(xs[0] + t), c[0]);
+    __m256d d2 = _mm256_mul_pd(d0, d0);
+    for (int k = 1; k < D; ++k) {
+      const __m256d dk = _mm256_sub_pd(_mm256_loadu_pd(xs[k] + t), c[k]);
+      d2 = _mm256_add_pd(d2, _mm256_mul_pd(dk, dk));
+    }
+    int mask = _mm256_movemask_pd(_mm256_cmp_pd(d2, r2, _CMP_LT_OQ));
+    const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(order + t));
+    mask &= ~_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(j, self)));
+    if (fluid)
+      for (int lane = 0; lane < 4; ++lane) mask &= ~((fluid[t + lane] ? 0 : 1) << lane);
+    if (width - t < 4) mask &= (1 << (width - t)) - 1;
+    const __m128i control =
+        _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.control[mask]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + found), _mm_shuffle_epi8(j, control));
+    found += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mask)));
+  }
+#else
+  for (std::size_t t = 0; t < width; ++t) {
+    const double d0 = xs[0][t] - xi[0];
+    double d2 = d0 * d0;
+    for (int k = 1; k < D; ++k) {
+      const double dk = xs[k][t] - xi[k];
+      d2 += dk * dk;
+    }
+    const std::uint32_t j = order[t];
+    out[found] = j;
+    std::size_t keep = static_cast<std::size_t>(d2 < r2max) & static_cast<std::size_t>(j != i);
+    if (fluid) keep &= fluid[t];
+    found += keep;
+  }
+#endif
+  return found;
+}
+
 }  // namespace
 
 template <int D>
@@ -114,7 +198,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(key[i]) + 1];
   for (std::size_t c = 0; c < static_cast<std::size_t>(ncells); ++c)
     cell_start[c + 1] += cell_start[c];
-  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t> order(n + kRowPad);
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
@@ -128,9 +212,15 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
     if (cell_start[c + 1] - cell_start[c] > 1)
       std::sort(order.begin() + static_cast<std::ptrdiff_t>(cell_start[c]),
                 order.begin() + static_cast<std::ptrdiff_t>(cell_start[c + 1]), by_id);
-  // Positions in cell order: the inner loop below reads them contiguously.
-  std::vector<Vec<D>> xs(n);
-  for (std::size_t s = 0; s < n; ++s) xs[s] = particles.x[order[s]];
+  // Positions in cell order, one array per axis: the search reads them contiguously, four at
+  // a time (scan_row()).
+  std::array<std::vector<double>, D> xs;
+  std::array<const double*, D> xs_at;
+  for (int k = 0; k < D; ++k) {
+    xs[k].assign(n + kRowPad, 0.0);
+    for (std::size_t s = 0; s < n; ++s) xs[k][s] = particles.x[order[s]][k];
+    xs_at[k] = xs[k].data();
+  }
 
   // Stencil offsets in a fixed order: x fastest, so each row of D == 1 ? 1 : 3^(D-1) rows
   // is three consecutive cells, one contiguous run of `order` (the same candidates in the
@@ -143,7 +233,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   std::vector<std::uint8_t> fluid_s;
   std::vector<std::uint32_t> fluid_before;
   if (walls == WallLists::FluidPartners) {
-    fluid_s.resize(n);
+    fluid_s.assign(n + kRowPad, 0);
     fluid_before.resize(n + 1);
     fluid_before[0] = 0;
     for (std::size_t s = 0; s < n; ++s) {
@@ -155,35 +245,26 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   std::size_t widest = 0;
   for (std::size_t c = 0; c + 3 <= static_cast<std::size_t>(ncells); ++c)
     widest = std::max<std::size_t>(widest, cell_start[c + 3] - cell_start[c]);
-  std::vector<std::uint32_t> found_j(kRows * widest + 1);
+  std::vector<std::uint32_t> found_j(kRows * widest + kRowPad + 1);
 
   const std::size_t nlocal = particles.n_local;
   release(cand_code_);
   std::vector<std::uint32_t>(nlocal + 1, 0).swap(cand_offsets_);
-  // Particle i's candidates, in stencil order, into found_j; returns their count. Branch-free
-  // compaction: every particle of the stencil is written, the count advances for candidates
-  // only (about one in six is one: a test that way mispredicts too often to branch on).
+  // Particle i's candidates, in stencil order, into found_j; returns their count.
   auto search = [&](std::size_t i) -> std::size_t {
     const Vec<D> xi = particles.x[i];
+    const bool fluid_only = particles.kind[i] != Kind::Fluid && walls == WallLists::FluidPartners;
     std::size_t found = 0;
-    auto rows = [&](auto fluid_only) {
-      for (std::size_t row = 0; row < kRows; ++row) {
-        const auto c = static_cast<std::size_t>(key[i] + stencil[3 * row]);  // the row's first
-        if (fluid_only && fluid_before[cell_start[c + 3]] == fluid_before[cell_start[c]]) continue;
-        for (std::size_t s = cell_start[c]; s < cell_start[c + 3]; ++s) {
-          const std::uint32_t j = order[s];
-          found_j[found] = j;
-          std::size_t keep = static_cast<std::size_t>((xs[s] - xi).squaredNorm() < r2max) &
-                             static_cast<std::size_t>(j != i);
-          if constexpr (fluid_only) keep &= fluid_s[s];
-          found += keep;
-        }
-      }
-    };
-    if (particles.kind[i] != Kind::Fluid && walls == WallLists::FluidPartners)
-      rows(std::true_type{});
-    else
-      rows(std::false_type{});
+    for (std::size_t row = 0; row < kRows; ++row) {
+      const auto c = static_cast<std::size_t>(key[i] + stencil[3 * row]);  // the row's first
+      const std::size_t begin = cell_start[c], end = cell_start[c + 3];
+      if (fluid_only && fluid_before[end] == fluid_before[begin]) continue;
+      std::array<const double*, D> at;
+      for (int k = 0; k < D; ++k) at[k] = xs_at[k] + begin;
+      found += scan_row<D>(at, order.data() + begin, fluid_only ? fluid_s.data() + begin : nullptr,
+                           end - begin, xi, static_cast<std::uint32_t>(i), r2max,
+                           found_j.data() + found);
+    }
     return found;
   };
   auto listed = [&](std::size_t i) {
