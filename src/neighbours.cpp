@@ -20,24 +20,24 @@ namespace {
 /// them, and a reserve() would copy the old array into the new one with both alive at once
 /// (measured with valgrind massif: that copy of a pair array, 4.6 MB, was the peak of the 3D
 /// dam break, docs/benchmarks.md).
-template <class T>
-void grow_to(std::vector<T>& v, std::size_t n) {
+template <class V>
+void grow_to(V& v, std::size_t n) {
   if (v.size() >= n) return;
   if (v.capacity() < n) {
-    std::vector<T>().swap(v);
+    V().swap(v);
     v.reserve(n);
   }
   v.resize(n);
 }
 
-template <class T>
-void release(std::vector<T>& v) {
-  std::vector<T>().swap(v);
+template <class V>
+void release(V& v) {
+  V().swap(v);
 }
 
-template <class T>
-std::size_t capacity_bytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
+template <class V>
+std::size_t capacity_bytes(const V& v) {
+  return v.capacity() * sizeof(typename V::value_type);
 }
 
 // Candidate code (see neighbours.hpp): each candidate as the int16 step from the previous one
@@ -192,15 +192,15 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   // Cell keys in 32 bits (cell_start below has one 32-bit entry per cell anyway).
   if (ncells >= std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("neighbour lists: more than 2^32 - 2 cells around one rank");
-  std::vector<std::uint32_t> key(n);
+  HugeVector<std::uint32_t> key(n);
   for (std::size_t i = 0; i < n; ++i) key[i] = static_cast<std::uint32_t>(box.key(particles.x[i]));
-  std::vector<std::uint32_t> cell_start(static_cast<std::size_t>(ncells) + 1, 0);
+  HugeVector<std::uint32_t> cell_start(static_cast<std::size_t>(ncells) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(key[i]) + 1];
   for (std::size_t c = 0; c < static_cast<std::size_t>(ncells); ++c)
     cell_start[c + 1] += cell_start[c];
-  std::vector<std::uint32_t> order(n + kRowPad);
+  HugeVector<std::uint32_t> order(n + kRowPad);
   {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    HugeVector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       order[fill[static_cast<std::size_t>(key[i])]++] = static_cast<std::uint32_t>(i);
   }
@@ -214,7 +214,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
                 order.begin() + static_cast<std::ptrdiff_t>(cell_start[c + 1]), by_id);
   // Positions in cell order, one array per axis: the search reads them contiguously, four at
   // a time (scan_row()).
-  std::array<std::vector<double>, D> xs;
+  std::array<HugeVector<double>, D> xs;
   std::array<const double*, D> xs_at;
   for (int k = 0; k < D; ++k) {
     xs[k].assign(n + kRowPad, 0.0);
@@ -230,8 +230,8 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   // Kinds in cell order too, and the fluid particles before each: a wall that lists its fluid
   // partners only tests them per candidate, and skips every row without fluid (most walls
   // are far from the fluid: they search nothing).
-  std::vector<std::uint8_t> fluid_s;
-  std::vector<std::uint32_t> fluid_before;
+  HugeVector<std::uint8_t> fluid_s;
+  HugeVector<std::uint32_t> fluid_before;
   if (walls == WallLists::FluidPartners) {
     fluid_s.assign(n + kRowPad, 0);
     fluid_before.resize(n + 1);
@@ -249,7 +249,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
 
   const std::size_t nlocal = particles.n_local;
   release(cand_code_);
-  std::vector<std::uint32_t>(nlocal + 1, 0).swap(cand_offsets_);
+  HugeVector<std::uint32_t>(nlocal + 1, 0).swap(cand_offsets_);
   // Particle i's candidates, in stencil order, into found_j; returns their count.
   auto search = [&](std::size_t i) -> std::size_t {
     const Vec<D> xi = particles.x[i];
@@ -336,7 +336,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   if (x_build_.size() != moving) std::vector<Vec<D>>(moving).swap(x_build_);
   for (std::size_t i = 0, f = 0; i < nlocal; ++i)
     if (particles.kind[i] == Kind::Fluid) x_build_[f++] = particles.x[i];
-  std::vector<std::uint32_t>(nlocal + 1, 0).swap(offsets_);
+  HugeVector<std::uint32_t>(nlocal + 1, 0).swap(offsets_);
   radius_ = radius;
   cached_w_ = cached_g_ = summed_density_ = false;
 }
@@ -485,7 +485,7 @@ template <int D>
 void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& grid,
                              double radius) {
   build(particles, grid, radius, WallLists::All);
-  std::vector<std::uint32_t>(n_candidates_).swap(index_);
+  HugeVector<std::uint32_t>(n_candidates_).swap(index_);
   offsets_[0] = 0;
   for (std::size_t i = 0, out = 0; i + 1 < cand_offsets_.size(); ++i) {
     decode(i, cand_code_.data(), cand_offsets_[i], cand_offsets_[i + 1],

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "hybridsph/grid.hpp"
+#include "hybridsph/huge_pages.hpp"
 #include "hybridsph/kernel.hpp"
 #include "hybridsph/particles.hpp"
 
@@ -129,17 +130,17 @@ class NeighbourList {
   // 32-bit index when the step does not fit. Storage is sorted by cell (Simulation::
   // sort_by_cell), so most steps are small: ~2 B per candidate instead of 4 (issue 8's memory
   // target). Offsets are 32-bit: build() refuses more than 2^32 - 1 words on one rank.
-  std::vector<std::uint32_t> cand_offsets_;
-  std::vector<std::int16_t> cand_code_;
+  HugeVector<std::uint32_t> cand_offsets_;
+  HugeVector<std::int16_t> cand_code_;
   std::size_t n_candidates_ = 0, most_ = 0;  ///< candidates in all, and of the fullest list
   std::size_t last_words_ = 0;               ///< code words of the last build (sizes the next one)
   std::vector<Vec<D>> x_build_;
   double radius_ = 0.0;
   // The pairs of this step (the arrays hold a little more than offsets_.back(): grown to an
   // estimate of the step's count, never by doubling).
-  std::vector<std::uint32_t> offsets_;
-  std::vector<std::uint32_t> index_;
-  std::vector<PairReal> w_, g_;
+  HugeVector<std::uint32_t> offsets_;
+  HugeVector<std::uint32_t> index_;
+  HugeVector<PairReal> w_, g_;
   std::vector<double> r2_, w_scratch_, g_scratch_;  ///< one particle's r^2, W, dW/dr / r
   std::size_t last_pairs_ = 0;                      ///< the pair count of the last select()
   bool cached_w_ = false, cached_g_ = false, summed_density_ = false;
