@@ -707,7 +707,9 @@ def main():
         args.ranks = "1" if args.quick else "1,2"
     if args.repeat < 1:
         sys.exit("--repeat must be at least 1")
-    if os.path.realpath(sys.executable) != os.path.realpath(VPY):
+    # In the venv or not: by its prefix (the venv's python is a symlink to the system's, so the
+    # interpreters' real paths are the same file).
+    if os.path.realpath(sys.prefix) != os.path.realpath(VENV):
         have_sph = ensure_venv(not args.no_splishsplash)
         os.execv(VPY, [VPY, os.path.abspath(__file__)] + sys.argv[1:]
                  + ([] if have_sph else ["--no-splishsplash"]))
