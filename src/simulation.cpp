@@ -927,8 +927,10 @@ class Simulation {
     const double dx = case_.dx;
     double face = kInf;
     std::array<bool, D> inside;  // within the walls' extent on that axis
-    for (int j = 0; j < D; ++j)
-      inside[j] = x[j] >= walls_extent_[j][0] && x[j] <= walls_extent_[j][1];
+    for (int j = 0; j < D; ++j) {
+      const auto [lo, hi] = walls_extent(j);
+      inside[j] = x[j] >= lo && x[j] <= hi;
+    }
     for (int k = 0; k < D; ++k)
       for (int side = 0; side < 2; ++side) {
         if (!case_.walls.sides[2 * k + side]) continue;
