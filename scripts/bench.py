@@ -4,7 +4,7 @@
     scripts/bench.py [END_TIME] [--methods wcsph,pcisph,dfsph,hybrid] [--ranks 1,2]
                                 [--before-rev REV | --before BINARY] [--skins 0,0.1,0.2,0.3]
                                 [--no-splishsplash] [--skin S] [--quick] [--write]
-                                [--repeat N] [--set KEY=VALUE ...]
+                                [--repeat N] [--ceiling] [--set KEY=VALUE ...]
     scripts/bench.py --flow [END_TIME] [--write]
 
 The page's tables and plot are remade by one command (the lead's full run, ~1 h on a quiet
@@ -36,6 +36,12 @@ each count for the tables and the strong-scaling figure (other sessions' load on
 the minimum is the robust estimate of the run's own cost); a table of the repeats gives every
 run's wall time, min / median, and the efficiency from the minima and from the medians. --set
 KEY=VALUE (repeatable) is passed to every hybridsph run (e.g. --set method.density_error=0.001).
+--ceiling adds, after each method's runs of each repeat, the same rank counts of
+scripts/sync_ceiling.c (built with mpicc into build/sync_ceiling), a job of perfectly balanced
+fixed work that synchronises as often as DFSPH does, on the same cores with the same MPI
+settings: its 1 -> N efficiency is what the machine allows at that moment, and the table of the
+ceiling gives it next to each method's, run for run (each repeat's 1-rank wall time over N times
+its N-rank one; medians over the repeats).
 
 Per solver: wall and CPU seconds per simulated second per core, fluid particle-steps per
 second, steps and mean dt, average and max density error (compression (rho - rho0)/rho0,
@@ -76,6 +82,8 @@ VENV = os.path.join(ROOT, "build", "bench-venv")
 VPY = os.path.join(VENV, "bin", "python")
 DOC = os.path.join(ROOT, "docs", "benchmarks.md")
 PLOT = os.path.join(ROOT, "docs", "bench_dam_break_3d.png")
+CEILING_SRC = os.path.join(ROOT, "scripts", "sync_ceiling.c")
+CEILING = os.path.join(ROOT, "build", "sync_ceiling")
 GLDISPATCH = "/usr/lib/x86_64-linux-gnu/libGLdispatch.so.0"
 SAMPLE = 0.01  # density samples every SAMPLE simulated seconds (end / 4 for a shorter run)
 
@@ -329,6 +337,48 @@ def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None, overri
             "memory": s.get("memory")}
 
 
+def build_ceiling():
+    """scripts/sync_ceiling.c built into build/sync_ceiling (again when the source is newer)."""
+    if not os.path.exists(CEILING) or os.path.getmtime(CEILING) < os.path.getmtime(CEILING_SRC):
+        os.makedirs(os.path.dirname(CEILING), exist_ok=True)
+        subprocess.run(["mpicc", "-O2", CEILING_SRC, "-o", CEILING], check=True)
+    return CEILING
+
+
+def run_ceiling(ranks, env):
+    """The synthetic job of scripts/sync_ceiling.c on `ranks` ranks, pinned as run_hybridsph()
+    pins the solver; its JSON line (wall: the slowest rank's seconds over the passes)."""
+    cores = "0" if ranks == 1 else ",".join(str(c) for c in range(ranks))
+    env = dict(env, OMPI_MCA_mpi_yield_when_idle="1") if ranks > 1 else env
+    cmd = ["taskset", "-c", cores, "mpirun", "--bind-to", "none", "-np", str(ranks), build_ceiling()]
+    out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def ceiling_table(runs, ceiling):
+    """Per method: the 1 -> N efficiency of each repeat (1-rank wall over N times the N-rank
+    wall of the same repeat) for hybridsph and for the synthetic job run right after it, and
+    their medians; the last row pools the synthetic job's repeats over all methods."""
+    rows = ["| run | ranks | efficiency of each repeat, in order | median | synthetic job (scripts/sync_ceiling.c) right after, each repeat | median | hybridsph / synthetic (medians) |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    pooled = {}
+    for method, per_rank in runs.items():
+        one = per_rank.get(1, [])
+        for n, walls in per_rank.items():
+            if n == 1 or not one:
+                continue
+            hyb = [a / (n * b) for a, b in zip(one, walls)]
+            syn = [a["wall"] / (n * b["wall"]) for a, b in zip(ceiling[method][1], ceiling[method][n])]
+            pooled.setdefault(n, []).extend(syn)
+            rows.append(f"| hybridsph {method} | {n} | {', '.join(f'{100 * e:.0f} %' for e in hyb)} | "
+                        f"{100 * median(hyb):.0f} % | {', '.join(f'{100 * e:.0f} %' for e in syn)} | "
+                        f"{100 * median(syn):.0f} % | {median(hyb) / median(syn):.2f} |")
+    for n, syn in pooled.items():
+        rows.append(f"| synthetic job, all repeats | {n} | | | {', '.join(f'{100 * e:.0f} %' for e in syn)} | "
+                    f"{100 * median(syn):.0f} % (min {100 * min(syn):.0f} %, max {100 * max(syn):.0f} %) | |")
+    return "\n".join(rows)
+
+
 def splishsplash_command(method, end, out, max_error=None):
     cmd = ["taskset", "-c", "0", VPY, os.path.abspath(__file__), "--worker", method, str(end), out]
     return cmd + ([str(max_error)] if max_error is not None else [])
@@ -481,6 +531,14 @@ def ratio_table(results):
                 med = median(one[r["solver"]]["repeats"]) / (2 * median(r["repeats"]))
                 spread = f" (fastest of {len(r['repeats'])} each; medians: {100 * med:.0f} %)"
             rows.append(f"| strong scaling 1 -> 2 ranks, {r['solver']} | {100 * eff:.0f} %{spread} | | | >= 90 % |")
+            c = r["counters"]
+            if "rank_pairs_max" in c and c.get("pairs", {}).get("total"):
+                # Load-independent: the pairs of the busiest rank against an even share, summed
+                # over the steps (every phase loops over them); what a machine with equal, quiet
+                # cores and free communication would give at most.
+                bound = c["pairs"]["total"] / (r["ranks"] * c["rank_pairs_max"]["total"])
+                rows.append(f"| balance bound 1 -> 2 ranks, {r['solver']} (pairs of all ranks / "
+                            f"({r['ranks']} x the busiest rank's), over the steps) | {100 * bound:.1f} % | | | |")
     ref = sd or sw  # memory against SPlisHSPlasH's DFSPH (its liquid solver), else its WCSPH
     for r in results:
         if r["fig"]["mem"] is not None and r["solver"].startswith("hybridsph"):
@@ -695,6 +753,9 @@ def main():
     ap.add_argument("--write", action="store_true", help="update docs/benchmarks.md and the plot")
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs of each hybridsph method and rank count, interleaved; the fastest counts")
+    ap.add_argument("--ceiling", action="store_true",
+                    help="after each method's runs of each repeat, the synthetic job of "
+                         "scripts/sync_ceiling.c on the same rank counts: the machine's own ceiling")
     ap.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
                     help="passed to every hybridsph run (repeatable)")
     ap.add_argument("--flow", action="store_true",
@@ -728,17 +789,23 @@ def main():
         return
     results = []
     rank_counts = list(dict.fromkeys(int(r) for r in args.ranks.split(",")))
+    walls, ceiling = {}, {}  # per method and rank count: each repeat's wall; the synthetic job's
     for method in args.methods.split(","):
         runs = {n: [] for n in rank_counts}
+        ceiling[method] = {n: [] for n in rank_counts}
         for rep in range(args.repeat):  # interleaved: 1, 2, 1, 2, ...
             for ranks in rank_counts:
                 print(f"hybridsph {method} on {ranks} rank(s)"
                       + (f", run {rep + 1} of {args.repeat}" if args.repeat > 1 else "") + " ...", flush=True)
                 runs[ranks].append(run_hybridsph(BINARY, method, ranks, args.end, args.skin, tmp, env,
                                                  overrides=args.overrides, rep=rep))
+            for ranks in rank_counts if args.ceiling else ():
+                print(f"synthetic job (scripts/sync_ceiling.c) on {ranks} rank(s) ...", flush=True)
+                ceiling[method][ranks].append(run_ceiling(ranks, env))
+        walls[method] = {n: [r["wall"] for r in runs[n]] for n in rank_counts}
         for ranks in rank_counts:  # the fastest run of each count stands for it
             best = min(runs[ranks], key=lambda r: r["wall"])
-            best["repeats"] = [r["wall"] for r in runs[ranks]]
+            best["repeats"] = walls[method][ranks]
             results.append(best)
     before = None
     if args.before_rev:
@@ -797,6 +864,15 @@ def main():
                  "(1, 2, 1, 2, ...); the rows above are the fastest run of each (other sessions' "
                  "load only adds time), and so is the strong-scaling figure.", "",
                  repeat_table(results), ""]
+    if args.ceiling:
+        text += ["### The machine's ceiling (--ceiling)", "",
+                 "After each method's runs of each repeat, the synthetic job of scripts/sync_ceiling.c "
+                 "(96,350 particles' worth of perfectly balanced pair-loop work in 2,600 passes, each "
+                 "pass one 64 KiB halo exchange with each neighbouring rank and one 3-integer "
+                 "MPI_Allreduce: DFSPH's synchronisations to t = 0.1 s) ran on the same rank counts, "
+                 "cores and MPI settings. It has no imbalance and no extra work on more ranks: its "
+                 "efficiency below 100 % is the machine's at that moment.", "",
+                 ceiling_table(walls, ceiling), ""]
     if skins:
         text += ["### Verlet skin (WCSPH, 1 rank)", "",
                  "Candidates within (1 + skin) H, rebuilt when a particle has moved more than "
