@@ -9,15 +9,17 @@
  * --ceiling does both, interleaved with the solver's own runs):
  *
  *   mpicc -O2 scripts/sync_ceiling.c -o /tmp/sync_ceiling
- *   taskset -c 0 mpirun -np 1 /tmp/sync_ceiling [PARTICLES PASSES NEIGHBOURS HALO_BYTES]
+ *   taskset -c 0 mpirun -np 1 /tmp/sync_ceiling [PARTICLES PASSES NEIGHBOURS HALO_BYTES SWEEPS]
  *   taskset -c 0,1 mpirun -np 2 /tmp/sync_ceiling [...]
  *
  * prints one line of JSON: the ranks, the wall seconds of the passes (MPI_Wtime, the slowest
  * rank), the busy seconds of the busiest and of the least busy rank (wall time outside MPI) and
  * a checksum (it keeps the compiler from dropping the sweeps). Defaults: the 3D
  * dam break, 96,350 particles, 2,600 passes (88 DFSPH steps of ~30 synchronisations each, to
- * t = 0.1 s), 30 neighbours per particle, 64 KiB per halo message. Not part of the solver's
- * build. */
+ * t = 0.1 s), 30 neighbours per particle, 64 KiB per halo message, 1 sweep per pass. With few
+ * particles and several sweeps per pass (e.g. 4000 2600 30 65536 24: the same work, all of it
+ * in the cores' own caches) it tells the cores' and the host's share from the memory's. Not
+ * part of the solver's build. */
 #include <mpi.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
   const long passes = argc > 2 ? atol(argv[2]) : 2600;
   const int neighbours = argc > 3 ? atoi(argv[3]) : 30;
   const long halo = argc > 4 ? atol(argv[4]) : 65536;
+  const int sweeps = argc > 5 ? atoi(argv[5]) : 1;
 
   /* This rank's share of the particles, a position-like value each and a neighbour list of
    * lattice-like offsets (a cell row and plane away), as the solver's sorted storage has. */
@@ -60,13 +63,14 @@ int main(int argc, char** argv) {
   for (long pass = 0; pass < passes; ++pass) {
     const double t0 = MPI_Wtime();
     double local = 0.0;
-    for (long i = 0; i < n; ++i) {
-      double s = 0.0;
-      const int32_t* l = list + i * neighbours;
-      for (int k = 0; k < neighbours; ++k) s += (x[i] - x[l[k]]) * (x[i] + x[l[k]]);
-      y[i] = s;
-      local += s;
-    }
+    for (int sweep = 0; sweep < sweeps; ++sweep)
+      for (long i = 0; i < n; ++i) {
+        double s = 0.0;
+        const int32_t* l = list + i * neighbours;
+        for (int k = 0; k < neighbours; ++k) s += (x[i] - x[l[k]]) * (x[i] + x[l[k]]);
+        y[i] = s;
+        local += s;
+      }
     double* swap = x; /* the next pass reads this one's result, as a Jacobi sweep does */
     x = y;
     y = swap;
