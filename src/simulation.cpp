@@ -340,7 +340,8 @@ class Simulation {
           st.time,
           st.step,
           !last,
-          {}};
+          {},
+          resolved_.n_fluid};
       ctx.counters.max["neighbour_rebuild"] = rebuilt_ ? 1.0 : 0.0;  // total: rebuilds
       publish_balance(ctx.counters);
       // gas: Phase::prepare once, on the first step's halo and neighbours (initial u).

@@ -67,7 +67,16 @@ struct StepContext {
   /// and no step follows (a predictor-corrector has nothing to predict).
   bool step_follows = true;
   PhaseCounters counters;
+  /// The fluid particles of the run at this step, over all ranks: the scene's, less those
+  /// removed outside the domain (0 where no simulation sets it, e.g. a unit test's context).
+  std::int64_t fluid = 0;
 };
+
+/// A count over the fluid as a fraction of the step's fluid (StepContext::fluid), for a counter
+/// summed over ranks; 0 when the context has no fluid count.
+inline double fluid_fraction(double count, std::int64_t fluid) {
+  return fluid > 0 ? count / static_cast<double>(fluid) : 0.0;
+}
 
 template <int D>
 class Phase {

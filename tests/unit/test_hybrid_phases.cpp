@@ -54,7 +54,7 @@ TEST(HybridClampTest, PairEndsAtXiWithMomentumAndHeat) {
   rig.finish(hybrid_fields());
   auto ctx = rig.context(1e-4);
   PotentialPressure<2> potential(model);
-  IncompressibilityClamp<2> clamp(model, 2, Vec<2>::Zero());
+  IncompressibilityClamp<2> clamp(model, Vec<2>::Zero());
   const Vec<2> centre_before = (m1 * rig.p.x[0] + m2 * rig.p.x[1]) / (m1 + m2);
   potential.run(ctx);
   clamp.run(ctx);
@@ -84,6 +84,16 @@ TEST(HybridClampTest, PairEndsAtXiWithMomentumAndHeat) {
   EXPECT_NEAR(ke_before - ke_after, 0.5 * mu * 1.5 * 1.5, 1e-14);
   EXPECT_EQ(ctx.counters.sum["clamp_pairs"], 1.0);
   EXPECT_EQ(ctx.counters.sum["clamp_particles"], 2.0);
+  // The fraction is of the step's fluid (StepContext::fluid: the scene's, less what was removed
+  // outside the domain), not of the scene's: here a run that has 8 fluid particles left.
+  auto later = rig.context(1e-4);
+  later.fluid = 8;
+  IncompressibilityClamp<2>(model, Vec<2>::Zero()).run(later);
+  EXPECT_EQ(later.counters.sum["clamp_particles"], 0.0);  // the pair already sits at xi
+  EXPECT_EQ(ctx.counters.sum["clamp_fraction"], 0.0);     // the first context has no fluid count
+  rig.p.x[1] = rig.p.x[0] + Vec<2>(R, 0.0);               // compressed again
+  IncompressibilityClamp<2>(model, Vec<2>::Zero()).run(later);
+  EXPECT_EQ(later.counters.sum["clamp_fraction"], 2.0 / 8.0);
 }
 
 TEST(HybridClampTest, NoClampOutsideXi) {
@@ -94,7 +104,7 @@ TEST(HybridClampTest, NoClampOutsideXi) {
   rig.finish(hybrid_fields());
   auto ctx = rig.context(1e-4);
   PotentialPressure<2> potential(model);
-  IncompressibilityClamp<2> clamp(model, 2, Vec<2>::Zero());
+  IncompressibilityClamp<2> clamp(model, Vec<2>::Zero());
   const auto x0 = rig.p.x;
   potential.run(ctx);
   clamp.run(ctx);
@@ -119,7 +129,7 @@ TEST(HybridClampTest, IndependentOfParticleOrder) {
     rig.finish(hybrid_fields());
     auto ctx = rig.context(1e-4);
     PotentialPressure<2> potential(model);
-    IncompressibilityClamp<2> clamp(model, 120, Vec<2>::Zero());
+    IncompressibilityClamp<2> clamp(model, Vec<2>::Zero());
     potential.run(ctx);
     const auto before = rig.p.x;
     clamp.run(ctx);

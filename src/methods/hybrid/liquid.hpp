@@ -218,7 +218,6 @@ struct ProjectionSettings {
   int max_iterations = 50;
   double omega = 0.5;  ///< Jacobi under-relaxation (Macklin & Mueller 2013 use a relaxation eps)
   std::array<double, 3> gravity{0.0, 0.0, 0.0};
-  double n_fluid = 1.0;
 };
 
 /// projection reading: runs after every other force. Each pass predicts x* = x + dt (v + dt a)
@@ -310,7 +309,7 @@ class ProjectionPressure : public Phase<D> {
     ctx.counters.sum["projection_passes"] = iterations / static_cast<double>(mpi_size(ctx.comm));
     ctx.counters.max["projection_density_error"] = error;
     ctx.counters.sum["projection_heat"] = heat;
-    ctx.counters.sum["clamp_fraction"] = active / s_.n_fluid;
+    ctx.counters.sum["clamp_fraction"] = fluid_fraction(active, ctx.fluid);
   }
 
  private:

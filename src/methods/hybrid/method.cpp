@@ -100,8 +100,7 @@ class Hybrid : public MethodOf<Hybrid> {
     switch (hp.reading) {
       case HybridReading::Paper:  // the paper as printed and read (docs/method.md, 1-8)
         phases.push_back(std::make_unique<PotentialPressure<D>>(model));
-        if (hp.clamp)
-          phases.push_back(std::make_unique<IncompressibilityClamp<D>>(model, r.n_fluid, g));
+        if (hp.clamp) phases.push_back(std::make_unique<IncompressibilityClamp<D>>(model, g));
         phases.push_back(std::make_unique<DisplacementDensity<D>>(hp.beta1));
         break;
       case HybridReading::Eos: {  // docs/method.md, "Liquid readings": eos
@@ -115,7 +114,7 @@ class Hybrid : public MethodOf<Hybrid> {
           core->nearest = pairs->r_core;
           core->force_c = pairs->force_c;
           phases.push_back(std::make_unique<IncompressibilityClamp<D>>(
-              std::shared_ptr<const HybridModel>(core), r.n_fluid, g));
+              std::shared_ptr<const HybridModel>(core), g));
         }
         phases.push_back(std::make_unique<EosDisplacementPressure<D>>(
             c.material.rho0, c.material.rho0 * r.c0 * r.c0, hp.beta1));
@@ -132,7 +131,6 @@ class Hybrid : public MethodOf<Hybrid> {
         s.eta = hp.eta;
         s.max_iterations = static_cast<int>(hp.max_iterations);
         if (c.effects.gravity) s.gravity = *c.effects.gravity;
-        s.n_fluid = static_cast<double>(r.n_fluid);
         phases.push_back(std::make_unique<ProjectionPressure<D>>(s));  // hook: pressure solve
         add_wall_repulsion<D>(c, r, phases);  // hook force (docs/method.md, "Walls")
         break;

@@ -119,12 +119,8 @@ class PotentialPressure : public Phase<D> {
 template <int D>
 class IncompressibilityClamp : public Phase<D> {
  public:
-  IncompressibilityClamp(std::shared_ptr<const HybridModel> model, std::int64_t n_fluid,
-                         const Vec<D>& gravity)
-      : owned_(std::move(model)),
-        model_(*owned_),
-        n_fluid_(static_cast<double>(n_fluid)),
-        gravity_(gravity) {}
+  IncompressibilityClamp(std::shared_ptr<const HybridModel> model, const Vec<D>& gravity)
+      : owned_(std::move(model)), model_(*owned_), gravity_(gravity) {}
   std::string name() const override { return "clamp"; }
   bool wall_neighbours() const override { return false; }  // fluid i only
   bool cached_w() const override { return false; }
@@ -188,7 +184,7 @@ class IncompressibilityClamp : public Phase<D> {
     pair_work_ = pair_work;
     ctx.counters.sum["clamp_pairs"] = pairs;
     ctx.counters.sum["clamp_particles"] = particles;
-    ctx.counters.sum["clamp_fraction"] = particles / n_fluid_;
+    ctx.counters.sum["clamp_fraction"] = fluid_fraction(particles, ctx.fluid);
     ctx.counters.sum["clamp_heat"] = jump_heat + stop_heat;
     ctx.counters.max["clamp_max_pair_compression"] = max_compression;
   }
@@ -200,7 +196,6 @@ class IncompressibilityClamp : public Phase<D> {
  private:
   std::shared_ptr<const HybridModel> owned_;
   const HybridModel& model_;
-  double n_fluid_;
   Vec<D> gravity_;
   /// The clamped particles' jumps and stopped velocities, only theirs (not one per particle).
   struct Jump {
