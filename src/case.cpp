@@ -31,9 +31,9 @@ using namespace config;
 
 // --- the sections of a case file --------------------------------------------------------------
 
-const Names kTopKeys{"name",   "dimension", "domain", "periodic",  "resolution",
-                     "kernel", "fluid",     "walls",  "obstacles", "material",
-                     "method", "time",      "output", "effects",   "decomposition"};
+const Names kTopKeys{"name",   "dimension", "domain",        "periodic", "resolution", "kernel",
+                     "fluid",  "walls",     "obstacles",     "material", "method",     "time",
+                     "output", "effects",   "decomposition", "escape"};
 
 // Ranges of the physical inputs: wide enough for any liquid or gas case in SI units, narrow
 // enough that no product the solver forms (rho0 c0^2, m v^2, cells per axis, ...) leaves the
@@ -700,6 +700,9 @@ Case read_case(const YAML::Node& root, Reader& reader) {
   if (auto o = m.get("obstacles")) read_obstacles(*o, c);
   read_fluid(m.need("fluid", "a list of fluid blocks"), c);
   if (auto w = m.get("walls")) read_walls(*w, c);
+  if (auto e = m.get("escape"))
+    c.escape = e->choice(std::vector<std::pair<std::string, Case::Escape>>{
+        {"remove", Case::Escape::Remove}, {"stop", Case::Escape::Stop}});
   if (auto d = m.get("decomposition")) {
     Map dm(*d, Names{"type", "imbalance"});
     if (auto t = dm.get("type"))

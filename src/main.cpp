@@ -44,7 +44,8 @@ constexpr const char* kUsage =
     "  --version           prints the version\n"
     "  --help              prints this text\n"
     "Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
-    "folder, 3 the run diverged (the watchdog stopped it; summary.json says why), 4 stopped\n"
+    "folder, 3 the watchdog stopped the run (it diverged, or fluid left the domain under\n"
+    "escape: stop; summary.json says why), 4 stopped\n"
     "by SIGTERM or SIGUSR1 after writing a checkpoint (hybridsph --restart continues it).\n";
 
 struct Args {

@@ -355,6 +355,7 @@ class Simulation {
       // Diagnostics of the state the phases just evaluated (positions of this step).
       Diagnostics diag;
       std::string diverged;      // the watchdog: a diverged state is reported, never written
+      double worst = 0.0;        // the watchdog's smallest key over all ranks (0: none)
       int request = kNoRequest;  // checkpoint requests ride on the diagnostics' reduction
       std::vector<double> counter_sums, counter_maxes;  // the counters, reduced with them
       // The step's counters, recorded where the step ends (not on a diverged step).
@@ -371,7 +372,6 @@ class Simulation {
         else if (options_.checkpoint_every_wall > 0 &&
                  MPI_Wtime() - last_checkpoint_wall >= options_.checkpoint_every_wall)
           request = kWallClockDue;
-        double worst = 0.0;
         // The counters are complete here unless a post-integrate phase adds to them.
         diag = diagnose(
             comm_, particles_, case_, phases_, [&](std::size_t i) { return watchdog_key(i); },
@@ -385,10 +385,12 @@ class Simulation {
           st.rebuild_due = true;
       });
       if (!diverged.empty()) {
+        const bool left = static_cast<long long>(worst) / kIdRange == kLeftOpen;
         if (rank_ == 0)
-          std::fprintf(stderr, "error: the run diverged at step %lld, t = %.6g s: %s\n",
-                       static_cast<long long>(st.step), st.time, diverged.c_str());
-        status_ = "diverged";
+          std::fprintf(stderr, "error: the run %s at step %lld, t = %.6g s: %s\n",
+                       left ? "stopped" : "diverged", static_cast<long long>(st.step), st.time,
+                       diverged.c_str());
+        status_ = left ? "escaped" : "diverged";
         status_reason_ = diverged;
         break;
       }
@@ -895,7 +897,17 @@ class Simulation {
 
   // The watchdog's per-particle triggers, in this order of priority, as keys code * 2^40 + id
   // (exact in a double, and the smallest one names the first trigger of the lowest id).
-  enum WatchCode : long long { kNonFinite = 1, kOutside = 2, kTooFast = 3, kEscaped = 4 };
+  /// The sides of the domain box, as the case names them (2 * axis + 0 low, + 1 high).
+  static constexpr std::array<const char*, 6> kSides{"x-", "x+", "y-", "y+", "z-", "z+"};
+  /// The watchdog's triggers, the fatal ones first (the smallest key wins the reduction):
+  /// kLeftOpen is kEscaped under `escape: stop`.
+  enum WatchCode : long long {
+    kNonFinite = 1,
+    kOutside = 2,
+    kTooFast = 3,
+    kLeftOpen = 4,
+    kEscaped = 5
+  };
   static constexpr long long kIdRange = 1LL << 40;
 
   /// A speed no particle of a healthy run reaches (Resolved::speed_bound, from the method).
@@ -1003,7 +1015,7 @@ class Simulation {
       else if (v_limit > 0 && particles_.v[i].squaredNorm() > v_limit * v_limit)
         code = kTooFast;
       else if (exit.side >= 0)
-        code = kEscaped;
+        code = case_.escape == Case::Escape::Stop ? kLeftOpen : kEscaped;
     }
     return code == 0 ? 0.0 : static_cast<double>(code * kIdRange + particles_.id[i]);
   }
@@ -1025,6 +1037,18 @@ class Simulation {
           where = {x3[0], x3[1], x3[2], particles_.v[i].norm()};
         }
       MPI_Allreduce(MPI_IN_PLACE, where.data(), 4, MPI_DOUBLE, MPI_SUM, comm_);
+      if (code == kLeftOpen) {
+        Vec<D> x;
+        for (int k = 0; k < D; ++k) x[k] = where[static_cast<std::size_t>(k)];
+        const int side = exit_of(x).side;
+        return fmt::format(
+            "fluid particle {} left the domain past side {} ({}) at ({:.4g}, {:.4g}, {:.4g}) m, "
+            "{:.4g} m/s, and the case says escape: stop (escape: remove, the default, removes "
+            "such fluid and goes on)",
+            id, side >= 0 ? kSides[side] : "?",
+            side >= 0 && case_.walls.sides[side] ? "over its wall" : "open", where[0], where[1],
+            where[2], where[3]);
+      }
       char buf[400];
       const char* what = code == kNonFinite ? "a non-finite position, velocity or acceleration"
                          : code == kOutside ? "it left the domain through a wall"
@@ -1287,7 +1311,6 @@ class Simulation {
   void print_removals() {
     RemovalLine& line = removal_line_;
     if (line.count == 0) return;
-    static constexpr std::array<const char*, 6> kSides{"x-", "x+", "y-", "y+", "z-", "z+"};
     // "y+ (open)", or "y+ (open): 3, x+ (over its wall): 1" when they left past several sides
     std::string sides;
     const auto n_sides = std::count_if(line.per_side.begin(), line.per_side.end(),

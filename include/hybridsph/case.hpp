@@ -188,6 +188,10 @@ struct Case {
   Output output;
   Effects effects;
   DecompositionSpec decomposition;
+  /// Fluid that leaves the domain through an open side (no wall, not periodic) or over a
+  /// wall's top (case key `escape`): removed from the run and reported (the default), or the
+  /// run stops there (exit status 3, summary.json status "escaped").
+  enum class Escape { Remove, Stop } escape = Escape::Remove;
   /// Where each key path was given: "FILE:LINE" or "--set KEY", and the line (0 for --set).
   std::map<std::string, std::pair<std::string, int>> source_locations;
 

@@ -44,7 +44,8 @@ def main():
         if f"\n  {option}" + ("" if option.endswith("\n") else " ") not in usage:
             failures.append(f"--help does not describe {option}")
     if ("Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
-            "folder, 3 the run diverged" not in usage or
+            "folder, 3 the watchdog stopped the run (it diverged, or fluid left the domain under\n"
+            "escape: stop" not in usage or
             "4 stopped\nby SIGTERM or SIGUSR1 after writing a checkpoint" not in usage):
         failures.append("--help does not give the exit statuses")
     if run("-h")[1] != usage:

@@ -20,6 +20,12 @@ Runs the real binary under MPI.
   wall       shot_wall_2d.yaml: the particle jumps the walled top: exit status 3, one
              "error: the run diverged" line saying "it left the domain through a wall",
              summary.json "status": "diverged".
+  stop       shot_top_2d.yaml with --set escape=stop, on 1 and on N ranks: the run stops where
+             the first particle would have been removed (the one thrown up, past side y+ at
+             t ~ 0.037 s, on the same step on both rank counts): exit status 3, one "error: the
+             run stopped at step S" line naming fluid particle 1, "past side y+ (open)" and
+             "escape: stop", no removal line; summary.json "status": "escaped", "removed" 0
+             particles, "particles" the scene's fluid.
 
 Usage: check_escape.py --binary PATH --cases DIR [--ranks N] [-- MPIEXEC [ARGS...]]
 """
@@ -241,6 +247,45 @@ def check_wall(c, cases, ranks):
     shutil.rmtree(out, ignore_errors=True)
 
 
+def check_stop(c, cases, ranks):
+    steps = {}
+    for n in (1, ranks):
+        out = tempfile.mkdtemp(prefix="hybridsph_escape_stop_")
+        proc = c.run(n, [os.path.join(cases, "shot_top_2d.yaml"), "--output", out, "--overwrite",
+                         "--set", "escape=stop"])
+        problems = []
+        if proc.returncode != 3:
+            problems.append(f"exit status {proc.returncode}, expected 3")
+        errors = [l for l in proc.stderr.splitlines() if l.startswith("error: ")]
+        m = re.match(r"error: the run stopped at step (\d+), ", errors[0]) if len(errors) == 1 else None
+        if not m or "fluid particle 1 left the domain past side y+ (open)" not in errors[0] or \
+                "escape: stop" not in errors[0]:
+            problems.append(f"expected one 'error: the run stopped at step S, ...: fluid particle 1 "
+                            f"left the domain past side y+ (open) ... escape: stop' line, found {errors}")
+        else:
+            steps[n] = int(m.group(1))
+        if "removed 1 fluid particle" in proc.stdout:
+            problems.append("a removal line under escape: stop")
+        summary = os.path.join(out, "summary.json")
+        s = json.load(open(summary)) if os.path.exists(summary) else {}
+        if s.get("status") != "escaped":
+            problems.append(f"summary.json status {s.get('status')!r}, expected 'escaped'")
+        elif s["removed"]["fluid"] != 0:
+            problems.append(f"summary removed.fluid {s['removed']['fluid']}, expected 0")
+        else:
+            with h5py.File(snapshots(out)[0], "r") as h:
+                rows = h["fluid/position"].shape[0]
+            if s["particles"]["fluid"] != rows:
+                problems.append(f"summary particles.fluid {s['particles']['fluid']}, the scene's {rows}")
+        if not problems:
+            print("      " + errors[0].strip())
+        c.check(f"stop: escape: stop stops the run where the removal was (np{n})", problems, proc)
+        shutil.rmtree(out, ignore_errors=True)
+    if len(steps) == 2 and steps[1] != steps[ranks]:
+        c.check(f"stop: the same step on 1 and {ranks} ranks",
+                [f"step {steps[1]} on 1 rank, {steps[ranks]} on {ranks}"])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--binary", required=True)
@@ -253,6 +298,7 @@ def main():
         check_removed(c, a.cases, a.ranks, scratch)
         check_restart(c, a.cases, a.ranks, scratch)
         check_wall(c, a.cases, a.ranks)
+        check_stop(c, a.cases, a.ranks)
     if c.failed:
         sys.exit(f"FAILED: {', '.join(c.failed)}")
 
