@@ -768,6 +768,7 @@ class Simulation {
     list_needs();
     grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
                         resolved_.support + skin_, case_.periodic);
+    set_grid_reach();
     particles_.enable(particle_fields_);
     const auto columns = checkpoint_columns();
     std::vector<Vec<D>> at_build;  // the positions of the last list build (skin > 0)
@@ -1403,6 +1404,7 @@ class Simulation {
     // Cells as wide as the candidate radius: all candidates lie in the 3^D stencil.
     grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
                         resolved_.support + skin_, case_.periodic);
+    set_grid_reach();
     // First pass: a round-robin share of the seeds gives the decomposition its work counts.
     std::vector<Vec<D>> share;
     std::vector<int> share_work;
@@ -1518,6 +1520,17 @@ class Simulation {
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);
     halo_->migrate(particles_);
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);  // its traffic: the steps'
+  }
+
+  /// The cells around the particles reach a domain length beyond the watchdog's margin (a
+  /// particle still in the run lies within the margin plus two steps' travel): one thrown
+  /// farther in one step counts in the outermost cell of that reach until the watchdog stops
+  /// the run at the end of the step, instead of widening the neighbour search's cell box
+  /// (CellGrid::reach_coord(); it once failed a diverging run with "more than 2^32 - 2 cells").
+  void set_grid_reach() {
+    Vec<D> reach;
+    for (int k = 0; k < D; ++k) reach[k] = watch_margin_[k] + grid_.length(k);
+    grid_.set_reach(reach);
   }
 
   /// Re-partitions (slabs re-cut at the current quantiles of the work, or METIS on the current

@@ -49,6 +49,24 @@ class CellGrid {
     return static_cast<int>(std::floor((x[axis] - lo_[axis]) * inv_edge_[axis]));
   }
 
+  /// How far beyond the box, per axis, a position may lie and still count in the cells around
+  /// it (set_reach(); by default 2^28 cells): reach_coord() clamps at it.
+  void set_reach(const Vec<D>& reach) {
+    for (int k = 0; k < D; ++k)
+      reach_[k] = static_cast<int>(
+          std::min(std::ceil(reach[k] * inv_edge_[k]) + 1.0, static_cast<double>(kMaxReach)));
+  }
+  /// The cell coordinate of x along `axis` as coord() within the reach of the box, and the
+  /// outermost cell of the reach beyond it: a particle thrown far out in one step (a diverging
+  /// run, which the watchdog stops at the end of that step) or a non-finite position (the low
+  /// end) cannot widen a local cell box (LocalCellBox) past the reach, nor overflow the int.
+  /// A particle there has no neighbour (every candidate's distance is tested).
+  int reach_coord(const Vec<D>& x, int axis) const {
+    const double c = std::floor((x[axis] - lo_[axis]) * inv_edge_[axis]);
+    const double lo = -reach_[axis], hi = n_[axis] - 1.0 + reach_[axis];
+    return static_cast<int>(c >= lo ? (c <= hi ? c : hi) : lo);  // NaN compares false: lo
+  }
+
   /// The cell that owns position x: coordinates clamped into the grid, so that boundary
   /// particles outside the box and escaped fluid still belong to the edge cell.
   std::int64_t owning_cell(const Vec<D>& x) const {
@@ -88,13 +106,20 @@ class CellGrid {
   std::array<double, D> edge_{}, inv_edge_{};
   std::array<bool, D> periodic_{};
   std::int64_t ncells_total_ = 0;
+  static constexpr int kMaxReach = 1 << 28;
+  std::array<int, D> reach_ = filled(kMaxReach);
+  static std::array<int, D> filled(int v) {
+    std::array<int, D> a;
+    a.fill(v);
+    return a;
+  }
 };
 
-/// A box of the grid's cells around a set of positions (unclamped coordinates: ghosts, walls
-/// and periodic images lie outside the domain), with one empty layer on each side so that the
-/// 3^D stencil around any position of the set stays inside it. Aligned with the global grid,
-/// so cell membership is global. Scratch of one pass over a rank's particles (the neighbour
-/// search, the near-wall flags).
+/// A box of the grid's cells around a set of positions (unclamped coordinates within the grid's
+/// reach: ghosts, walls and periodic images lie outside the domain), with one empty layer on each
+/// side so that the 3^D stencil around any position of the set stays inside it. Aligned with the
+/// global grid, so cell membership is global. Scratch of one pass over a rank's particles (the
+/// neighbour search, the near-wall flags).
 template <int D>
 class LocalCellBox {
  public:
@@ -104,7 +129,7 @@ class LocalCellBox {
     hi.fill(std::numeric_limits<int>::min());
     for (const auto& xi : x)
       for (int k = 0; k < D; ++k) {
-        const int c = grid.coord(xi, k);
+        const int c = grid.reach_coord(xi, k);
         lo_[k] = std::min(lo_[k], c);
         hi[k] = std::max(hi[k], c);
       }
@@ -119,7 +144,7 @@ class LocalCellBox {
   /// The box's linear index of the cell holding x.
   std::int64_t key(const Vec<D>& x) const {
     std::int64_t key = 0;
-    for (int k = D - 1; k >= 0; --k) key = key * dims_[k] + (grid_.coord(x, k) - lo_[k]);
+    for (int k = D - 1; k >= 0; --k) key = key * dims_[k] + (grid_.reach_coord(x, k) - lo_[k]);
     return key;
   }
   /// The key offsets of the 3^D cells around a cell (itself included), in a fixed order.

@@ -215,5 +215,37 @@ TEST(NeighbourTest, WallListsWithFluidPartnersOnly) {
   EXPECT_LT(fluid_only.total_pairs(), all.total_pairs());
 }
 
+// A particle thrown far out in one step (a diverging run: the watchdog stops it at the end of
+// that step) or with a non-finite position: the search must not fail on it (it once threw "more
+// than 2^32 - 2 cells around one rank"), it has no pair, and every other particle's pairs are a
+// search without it. Within the grid's reach nothing is clamped.
+TEST(NeighbourTest, FarOutAndNonFiniteParticlesHaveNoPairs) {
+  const double L = 1.0, radius = 0.13;
+  const int n = 600;
+  Particles<3> p = random_particles<3>(n, L, 7u);
+  CellGrid<3> grid(Vec<3>::Zero(), Vec<3>::Constant(L), radius, {false, false, false});
+  NeighbourList<3> reference;
+  reference.build(p, grid, radius);
+  grid.set_reach(Vec<3>::Constant(2.0 * L));
+  EXPECT_EQ(grid.reach_coord(Vec<3>(0.5, -1.9, 2.9), 1), grid.coord(Vec<3>(0.5, -1.9, 2.9), 1));
+  EXPECT_EQ(grid.reach_coord(Vec<3>(0.5, -1.9, 2.9), 2), grid.coord(Vec<3>(0.5, -1.9, 2.9), 2));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  p.push_back(Vec<3>(0.5, 1e12, 0.5), Vec<3>::Zero(), 1.0, n, Kind::Fluid);
+  p.push_back(Vec<3>(-3e15, 0.5, 7e9), Vec<3>::Zero(), 1.0, n + 1, Kind::Fluid);
+  p.push_back(Vec<3>(nan, 0.5, 0.5), Vec<3>::Zero(), 1.0, n + 2, Kind::Fluid);
+  p.n_local = p.size();
+  const LocalCellBox<3> box(grid, p.x);
+  EXPECT_LT(box.cells(), 40 * 40 * 40);  // the reach (2 L = 16 cells) on each side, not 1e12
+  NeighbourList<3> nl;
+  ASSERT_NO_THROW(nl.build(p, grid, radius));
+  for (int i = n; i < n + 3; ++i) EXPECT_EQ(nl.count(i), 0u) << "particle " << i;
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::int64_t> got, expected;
+    nl.for_each(i, [&](std::uint32_t j, std::size_t) { got.push_back(p.id[j]); });
+    reference.for_each(i, [&](std::uint32_t j, std::size_t) { expected.push_back(p.id[j]); });
+    EXPECT_EQ(got, expected) << "particle " << i;
+  }
+}
+
 }  // namespace
 }  // namespace hybridsph
