@@ -364,10 +364,10 @@ def ceiling_table(runs, ceiling):
     pooled = {}
     for method, per_rank in runs.items():
         one = per_rank.get(1, [])
-        for n, walls in per_rank.items():
+        for n, times in per_rank.items():
             if n == 1 or not one:
                 continue
-            hyb = [a / (n * b) for a, b in zip(one, walls)]
+            hyb = [a / (n * b) for a, b in zip(one, times)]
             syn = [a["wall"] / (n * b["wall"]) for a, b in zip(ceiling[method][1], ceiling[method][n])]
             pooled.setdefault(n, []).extend(syn)
             rows.append(f"| hybridsph {method} | {n} | {', '.join(f'{100 * e:.0f} %' for e in hyb)} | "
@@ -789,7 +789,7 @@ def main():
         return
     results = []
     rank_counts = list(dict.fromkeys(int(r) for r in args.ranks.split(",")))
-    walls, ceiling = {}, {}  # per method and rank count: each repeat's wall; the synthetic job's
+    wall_times, ceiling = {}, {}  # per method and rank count: each repeat's wall s; the synthetic's
     for method in args.methods.split(","):
         runs = {n: [] for n in rank_counts}
         ceiling[method] = {n: [] for n in rank_counts}
@@ -802,10 +802,10 @@ def main():
             for ranks in rank_counts if args.ceiling else ():
                 print(f"synthetic job (scripts/sync_ceiling.c) on {ranks} rank(s) ...", flush=True)
                 ceiling[method][ranks].append(run_ceiling(ranks, env))
-        walls[method] = {n: [r["wall"] for r in runs[n]] for n in rank_counts}
+        wall_times[method] = {n: [r["wall"] for r in runs[n]] for n in rank_counts}
         for ranks in rank_counts:  # the fastest run of each count stands for it
             best = min(runs[ranks], key=lambda r: r["wall"])
-            best["repeats"] = walls[method][ranks]
+            best["repeats"] = wall_times[method][ranks]
             results.append(best)
     before = None
     if args.before_rev:
@@ -872,7 +872,7 @@ def main():
                  "MPI_Allreduce: DFSPH's synchronisations to t = 0.1 s) ran on the same rank counts, "
                  "cores and MPI settings. It has no imbalance and no extra work on more ranks: its "
                  "efficiency below 100 % is the machine's at that moment.", "",
-                 ceiling_table(walls, ceiling), ""]
+                 ceiling_table(wall_times, ceiling), ""]
     if skins:
         text += ["### Verlet skin (WCSPH, 1 rank)", "",
                  "Candidates within (1 + skin) H, rebuilt when a particle has moved more than "
