@@ -313,11 +313,11 @@ def hybridsph_densities(out):
 
 
 def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None, overrides=(), rep=0):
+    import sphrun  # in the venv (its numpy), like the other imports of the runs
     out = os.path.join(tmp, f"{label or 'hybridsph'}_{method}_np{ranks}" + (f"_r{rep}" if rep else ""))
     os.makedirs(out, exist_ok=True)
-    cores = "0" if ranks == 1 else "0,1"
-    env = dict(env, OMPI_MCA_mpi_yield_when_idle="1") if ranks > 1 else env
-    cmd = ["taskset", "-c", cores, "mpirun", "--bind-to", "none", "-np", str(ranks), binary, CASE,
+    launch, env = sphrun.pinned_mpirun(ranks, env)
+    cmd = launch + ["-np", str(ranks), binary, CASE,
            "--output", out, "--quiet", "--set", f"time.end={end}", "--set", f"method.type={method}",
            "--set", f"output.interval={sample_interval(end)}"]
     if method == "hybrid" and label != "before":
@@ -337,20 +337,12 @@ def run_hybridsph(binary, method, ranks, end, skin, tmp, env, label=None, overri
             "memory": s.get("memory")}
 
 
-def build_ceiling():
-    """scripts/sync_ceiling.c built into build/sync_ceiling (again when the source is newer)."""
-    if not os.path.exists(CEILING) or os.path.getmtime(CEILING) < os.path.getmtime(CEILING_SRC):
-        os.makedirs(os.path.dirname(CEILING), exist_ok=True)
-        subprocess.run(["mpicc", "-O2", CEILING_SRC, "-o", CEILING], check=True)
-    return CEILING
-
-
 def run_ceiling(ranks, env):
-    """The synthetic job of scripts/sync_ceiling.c on `ranks` ranks, pinned as run_hybridsph()
-    pins the solver; its JSON line (wall: the slowest rank's seconds over the passes)."""
-    cores = "0" if ranks == 1 else ",".join(str(c) for c in range(ranks))
-    env = dict(env, OMPI_MCA_mpi_yield_when_idle="1") if ranks > 1 else env
-    cmd = ["taskset", "-c", cores, "mpirun", "--bind-to", "none", "-np", str(ranks), build_ceiling()]
+    """The synthetic job of scripts/sync_ceiling.c on `ranks` ranks, launched as run_hybridsph()
+    launches the solver; its JSON line (wall: the slowest rank's seconds over the passes)."""
+    import sphrun
+    launch, env = sphrun.pinned_mpirun(ranks, env)
+    cmd = launch + ["-np", str(ranks), sphrun.build_c(CEILING_SRC, CEILING)]
     out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 

@@ -40,6 +40,8 @@ from statistics import median
 import h5py
 import numpy as np
 
+import sphrun
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BINARY = os.path.join(ROOT, "build", "release", "hybridsph")
 PROFILER_SRC = os.path.join(ROOT, "scripts", "mpi_profile.c")
@@ -48,13 +50,6 @@ PROFILER = os.path.join(ROOT, "build", "mpi_profile.so")
 COMM = {"migrate", "halo", "halo-refresh", "integrate", "diagnostics", "output"}
 # Phases with a halo refresh or a reduction inside (their CPU time includes waiting too).
 WAITING = {"pcisph", "dfsph-divergence", "dfsph-density", "projection"}
-
-
-def build_profiler():
-    if not os.path.exists(PROFILER) or os.path.getmtime(PROFILER) < os.path.getmtime(PROFILER_SRC):
-        os.makedirs(os.path.dirname(PROFILER), exist_ok=True)
-        subprocess.run(["mpicc", "-O2", "-shared", "-fPIC", PROFILER_SRC, "-o", PROFILER], check=True)
-    return PROFILER
 
 
 def compute_cpu(s):
@@ -78,7 +73,7 @@ def main():
     if not os.path.exists(args.binary):
         sys.exit("no release build: run scripts/build.sh first")
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    profiler = build_profiler() if args.profile else None
+    profiler = sphrun.build_c(PROFILER_SRC, PROFILER, ["-shared", "-fPIC"]) if args.profile else None
     tmp = tempfile.mkdtemp(prefix="hybridsph_ranks_")
     rows, counts, phases = [], [], []
     base_wall = base_x = base_cpu = base_busy = None
@@ -86,12 +81,8 @@ def main():
     walls, busy_balance = {}, {}  # per rank count, over the runs
     for run, n in enumerate(order):
         out = os.path.join(tmp, f"run{run}_np{n}")
-        cmd = ["mpirun", "--oversubscribe", "-np", str(n)]
-        run_env = dict(env)
-        if args.pin:
-            cmd = ["taskset", "-c", ",".join(str(c) for c in range(n))] + cmd + ["--bind-to", "none"]
-            if n > 1:
-                run_env["OMPI_MCA_mpi_yield_when_idle"] = "1"
+        cmd, run_env = sphrun.pinned_mpirun(n, env) if args.pin else (["mpirun"], dict(env))
+        cmd = cmd + ["--oversubscribe", "-np", str(n)]
         if profiler:
             run_env["HYBRIDSPH_MPI_PROFILE"] = os.path.join(out + "_mpi")
             cmd += ["-x", f"LD_PRELOAD={profiler}", "-x", "HYBRIDSPH_MPI_PROFILE"]

@@ -93,6 +93,24 @@ def run(case, sets, ranks=1, tmp=None, nice=True, timeout=1800, binary=None, mpi
     return Run(p.returncode, summary, out, cpu, wall, err)
 
 
+def pinned_mpirun(ranks, env):
+    """How the benchmarks launch N ranks (scripts/bench.py, bench_ranks.py --pin): taskset to
+    cores 0..N-1 and mpirun --bind-to none, with OpenMPI's mpi_yield_when_idle for N > 1 (the
+    cores are shared: a rank busy-polling for its peer would take the time slice the peer
+    needs). Returns the command prefix (to which -np N is added) and the environment."""
+    cmd = ["taskset", "-c", ",".join(str(c) for c in range(ranks)), "mpirun", "--bind-to", "none"]
+    return cmd, (dict(env, OMPI_MCA_mpi_yield_when_idle="1") if ranks > 1 else dict(env))
+
+
+def build_c(src, out, flags=()):
+    """`src` (a C tool of scripts/: mpi_profile.c, sync_ceiling.c) built with mpicc -O2 into
+    `out`, again when the source is newer; returns `out`."""
+    if not os.path.exists(out) or os.path.getmtime(out) < os.path.getmtime(src):
+        os.makedirs(os.path.dirname(out), exist_ok=True)
+        subprocess.run(["mpicc", "-O2", *flags, src, "-o", out], check=True)
+    return out
+
+
 def cleanup(r):
     shutil.rmtree(r.out, ignore_errors=True)
 

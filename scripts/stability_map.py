@@ -146,7 +146,10 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
          "and the cubic kernel's support radius H = s dx (wall layers ceil(s - 1/2)). Verdict: the "
          "watchdog's (exit status 3, summary.json status `diverged`: **D**; completed: stable, shown "
          "as the max density error in %). Energy drift = (E_end - E_0) / |E_0| of the booked total "
-         "energy (kinetic + gravity + potential + heat).", "",
+         "energy (kinetic + gravity + potential + heat). A fixed step overrides the step limits "
+         "that come with the wall force, so beyond 1-2 x the CFL step the walls' stiff core decides "
+         "many cells (docs/method.md, \"Walls\": \"A fixed step and the wall force\", with the "
+         "cells checked with the force off).", "",
          "Expected neighbours at rest for the 2D square lattice (fluid sites strictly within H): "
          "s = 1.5: 8, 2.0: 12, 2.6: 20, 3.0: 28, 4.0: 48.", ""]
     L += ["## The paper's claims", "",
@@ -185,8 +188,8 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
     L += ["Reading the map: *stable* is the watchdog's verdict only (the run finished: no energy "
           "growth beyond its bound, no particle through a wall nor over the speed bound, nothing "
           "non-finite; fluid that left through an open side or over a wall is removed and the "
-          "cell says how much); a stable cell can still be inaccurate, so each table shows the max density error and the energy drift. "
-          "The watchdog's bounds are those of src/simulation.cpp (README, \"Runs that fail\").", ""]
+          "cell says how much); a stable cell can still be inaccurate, so each table shows the "
+          "max density error and the energy drift. The watchdog's bounds are those of src/simulation.cpp (README, \"Runs that fail\").", ""]
     L += ["Stable cells per method, out of the cells of the grid (all cases, supports and steps), "
           "and at the paper's claim \"even when the number of neighbouring particles is low\" "
           "(H <= 2 dx) and \"even with higher time steps\" (dt >= 2 x the CFL step):", "",

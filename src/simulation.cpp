@@ -766,9 +766,7 @@ class Simulation {
     }
 
     list_needs();
-    grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
-                        resolved_.support + skin_, case_.periodic);
-    set_grid_reach();
+    set_up_grid();
     particles_.enable(particle_fields_);
     const auto columns = checkpoint_columns();
     std::vector<Vec<D>> at_build;  // the positions of the last list build (skin > 0)
@@ -1401,10 +1399,7 @@ class Simulation {
   void set_up_domain() {
     skin_ = options_.skin * resolved_.support;
     list_needs();
-    // Cells as wide as the candidate radius: all candidates lie in the 3^D stencil.
-    grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
-                        resolved_.support + skin_, case_.periodic);
-    set_grid_reach();
+    set_up_grid();
     // First pass: a round-robin share of the seeds gives the decomposition its work counts.
     std::vector<Vec<D>> share;
     std::vector<int> share_work;
@@ -1522,12 +1517,15 @@ class Simulation {
     halo_ = std::make_unique<Halo<D>>(comm_, grid_, decomposition_);  // its traffic: the steps'
   }
 
-  /// The cells around the particles reach a domain length beyond the watchdog's margin (a
-  /// particle still in the run lies within the margin plus two steps' travel): one thrown
+  /// The cell grid of the set-up and of a restart: cells as wide as the candidate radius (all
+  /// candidates lie in the 3^D stencil), reaching a domain length beyond the watchdog's margin
+  /// (a particle still in the run lies within the margin plus two steps' travel): one thrown
   /// farther in one step counts in the outermost cell of that reach until the watchdog stops
   /// the run at the end of the step, instead of widening the neighbour search's cell box
   /// (CellGrid::reach_coord(); it once failed a diverging run with "more than 2^32 - 2 cells").
-  void set_grid_reach() {
+  void set_up_grid() {
+    grid_ = CellGrid<D>(from3<D>(case_.domain.lo), from3<D>(case_.domain.hi),
+                        resolved_.support + skin_, case_.periodic);
     Vec<D> reach;
     for (int k = 0; k < D; ++k) reach[k] = watch_margin_[k] + grid_.length(k);
     grid_.set_reach(reach);
