@@ -343,6 +343,7 @@ class Simulation {
           {},
           resolved_.n_fluid};
       ctx.counters.max["neighbour_rebuild"] = rebuilt_ ? 1.0 : 0.0;  // total: rebuilds
+      if (!last) check_fixed_step(maxima, st.step, st.time, ctx.counters);
       publish_balance(ctx.counters);
       // gas: Phase::prepare once, on the first step's halo and neighbours (initial u).
       if (st.step == 0 && options_.restart.empty())
@@ -1605,11 +1606,56 @@ class Simulation {
   /// (step_maxima()): the same on every rank.
   double time_step(const StepMaxima& m) const {
     if (case_.time.dt) return *case_.time.dt;
-    if (std::isfinite(m.limit)) return std::min(m.limit, resolved_.dt_max);
+    return adaptive_step(m).dt;
+  }
+
+  /// The step the adaptive rule takes (what time_step() gives without time.dt), and what set
+  /// it, for the message of check_fixed_step().
+  struct AdaptiveStep {
+    double dt = 0.0;
+    std::string by;
+  };
+  AdaptiveStep adaptive_step(const StepMaxima& m) const {
+    if (std::isfinite(m.limit)) {
+      if (m.limit >= resolved_.dt_max) return {resolved_.dt_max, "the method's dt_max"};
+      // The phase whose limit it is (DFSPH's is the same on every rank; a gas phase's too).
+      std::string name = "a phase";
+      for (const auto& phase : phases_)
+        if (phase->time_step_limit() <= m.limit) name = "phase " + phase->name();
+      return {m.limit, "the step limit of " + name +
+                           " (docs/method.md, \"A fixed step and the "
+                           "wall force\")"};
+    }
     const double h = resolved_.smoothing;
-    double dt = case_.time.cfl * h / (resolved_.c0 + m.v);
-    if (m.a > 0) dt = std::min(dt, case_.time.cfl * std::sqrt(h / m.a));
-    return std::min(dt, resolved_.dt_max);  // the method's limit (dfsph: no sound speed)
+    AdaptiveStep s{resolved_.dt_max, "the method's dt_max"};
+    const double by_speed = case_.time.cfl * h / (resolved_.c0 + m.v);
+    if (by_speed < s.dt) s = {by_speed, "the CFL estimate on the fastest particle"};
+    const double by_force = m.a > 0 ? case_.time.cfl * std::sqrt(h / m.a) : s.dt;
+    if (by_force < s.dt) s = {by_force, "the force criterion on the largest acceleration"};
+    return s;
+  }
+
+  /// With a fixed time.dt: every step, time.dt over the step the adaptive rule would take now
+  /// (counter fixed_dt_ratio) and whether it is longer (fixed_dt_steps_over, whose total counts
+  /// those steps); the first such step prints one warning. A fixed step overrides the CFL
+  /// estimate, the force criterion and the phases' limits (the stability map: with walls,
+  /// fixed steps above 1-2 times the CFL step at rest diverge; docs/method.md, "A fixed step
+  /// and the wall force"). Nothing without time.dt.
+  void check_fixed_step(const StepMaxima& m, std::int64_t step, double time,
+                        PhaseCounters& counters) {
+    if (!case_.time.dt) return;
+    const AdaptiveStep a = adaptive_step(m);
+    const double ratio = a.dt > 0.0 ? *case_.time.dt / a.dt : 0.0;
+    counters.max["fixed_dt_ratio"] = ratio;
+    counters.max["fixed_dt_steps_over"] = ratio > 1.0 ? 1.0 : 0.0;
+    if (ratio > 1.0 && !warned_fixed_step_ && rank_ == 0)
+      std::fprintf(stderr,
+                   "warning: step %lld, t = %.6g s: the fixed time.dt = %.4g s is %.3g times the "
+                   "step the adaptive rule would take now (%.4g s, set by %s); a fixed step "
+                   "overrides that limit and the run may diverge: leave time.dt unset or lower "
+                   "it (summary: fixed_dt_steps_over counts such steps)\n",
+                   static_cast<long long>(step), time, *case_.time.dt, ratio, a.dt, a.by.c_str());
+    if (ratio > 1.0) warned_fixed_step_ = true;
   }
 
   /// Semi-implicit (symplectic) Euler for the fluid; boundary particles stay where they are.
@@ -1744,6 +1790,7 @@ class Simulation {
   WallLists wall_lists_ = WallLists::None;
   bool cache_w_ = false, cache_g_ = false, sum_density_ = false;
   bool rebuilt_ = false;
+  bool warned_fixed_step_ = false;  ///< check_fixed_step() has printed its warning
   std::vector<char> near_wall_;  ///< per local fluid particle: a wall may be a pair (after_build)
   std::size_t local_fluid_ = 0, wall_ghosts_ = 0;  ///< at the last build (publish_balance)
   std::int64_t next_balance_ = kBalanceInterval, next_sort_ = 0;

@@ -9,6 +9,11 @@ Scenarios (each asserts the exit status and the message, printed once on stderr)
   * diverged_energy: the hybrid dam break with eta = 1e-6 (a stiff pair potential) gains
     energy: exit status 3, the message names the energy budget.
   * dt_warning: --validate with a fixed dt above the CFL step warns once (exit status 0).
+  * fixed_dt_over_limit: DFSPH on the dam break with a fixed dt below its step at rest but
+    above the step limit its wall approach sets once the surge runs along the floor: the run
+    completes (exit 0), one "warning: step N" line names the phase whose limit the fixed step
+    overrides, and summary.json counts those steps (fixed_dt_steps_over) and gives the ratio
+    (fixed_dt_ratio, above 1). Half that dt: no such warning, no step over.
   * used_folder: a second run into the folder of a first one is refused (exit status 2,
     nothing touched); with --overwrite it runs, and the first run's extra snapshots are gone.
   * foreign_folder: a folder holding other files is refused, with --overwrite too.
@@ -146,6 +151,40 @@ def main():
         if len(warnings) != 1 or "times the CFL step" not in warnings[0]:
             problems.append(f"expected one CFL warning, got {warnings}")
         c.record("dt_warning", problems, proc)
+
+        # A fixed dt the run's own limits undercut later on (docs/method.md, "A fixed step and
+        # the wall force"): warned once, counted in the summary.
+        for dt, over in (("0.002", True), ("0.001", False)):
+            name = "fixed_dt_over_limit" if over else "fixed_dt_within_limit"
+            out = os.path.join(scratch, name)
+            proc = c.run(dam, out, "--set", "method.type=dfsph", "--set", "resolution.dx=0.04",
+                         "--set", f"time.dt={dt}", "--set", "time.end=0.5", "--set",
+                         "output.interval=0.5")
+            problems = []
+            if proc.returncode != 0:
+                problems.append(f"exit status {proc.returncode}, expected 0")
+            warned = [l for l in proc.stderr.splitlines() if l.startswith("warning: step ")]
+            try:
+                with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+                    counters = json.load(f)["counters"]
+                steps_over = counters["fixed_dt_steps_over"]["total"]
+                ratio = counters["fixed_dt_ratio"]["max"]
+            except (OSError, ValueError, KeyError) as e:
+                problems.append(f"summary.json lacks the fixed-step counters: {e}")
+                steps_over, ratio = None, None
+            if over:
+                if len(warned) != 1 or "phase dfsph-density" not in warned[0]:
+                    problems.append(f"expected one step warning naming dfsph-density: {warned}")
+                if steps_over is not None and not (steps_over >= 1 and ratio > 1.0):
+                    problems.append(f"fixed_dt_steps_over total {steps_over}, ratio max {ratio}: "
+                                    "expected steps over the limit")
+            else:
+                if warned:
+                    problems.append(f"unexpected step warning: {warned}")
+                if steps_over is not None and not (steps_over == 0 and ratio <= 1.0):
+                    problems.append(f"fixed_dt_steps_over total {steps_over}, ratio max {ratio}: "
+                                    "expected none")
+            c.record(name, problems, proc)
 
         # A used folder: refused, then replaced with --overwrite.
         out = os.path.join(scratch, "used")
