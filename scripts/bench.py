@@ -59,7 +59,8 @@ the section this script wrote before). The machine is shared: compare ratios of 
 wall and the run-up), where the 0.02 s window says little about a solver whose step grows and
 shrinks with the flow: hybridsph (1 rank, core 1) and SPlisHSPlasH (core 0) started together, at
 each code's default density target (1e-4 / maxError 0.01 %) and at a 0.1 % target (1e-3 /
-0.1 %), then hybridsph alone at the 0.1 % target with SPlisHSPlasH's CFL number (FLOW_PAIRS):
+0.1 %), then hybridsph alone at the 0.1 % target with SPlisHSPlasH's CFL number and at `time.cfl`
+0.5, these two at once, one per core (FLOW_PAIRS):
 steps, mean dt, density passes per step, CPU and wall seconds per simulated second, average and
 max density error, fluid removed through the open top; --write puts the table into its own
 section of docs/benchmarks.md. About 12 minutes on a quiet 2-core machine.
@@ -610,6 +611,9 @@ FLOW_PAIRS = [
     ("a 0.1 % target, hybridsph at SPlisHSPlasH's CFL number (`time.cfl` 0.4: dt <= 0.4 dx / "
      "v, SPlisHSPlasH's cflFactor 1 x 0.4 x diameter / v)",
      ["method.density_error=0.001", "time.cfl=0.4"], None),
+    ("a 0.1 % target, hybridsph at `time.cfl` 0.5 (the fastest measured at <= 0.1 %: 839-854 "
+     "steps against 923-981 at 0.4, docs/benchmarks.md, 2026-12-22 05:18-08:18)",
+     ["method.density_error=0.001", "time.cfl=0.5"], None),
 ]
 FLOW_BEGIN, FLOW_END = "<!-- bench.py --flow: begin -->", "<!-- bench.py --flow: end -->"
 
@@ -624,40 +628,63 @@ def flow_row(code, label, r):
 
 
 def run_flow(end, tmp, env):
-    """Each FLOW_PAIRS entry: hybridsph DFSPH on core 1 (1 rank, no mpirun) and SPlisHSPlasH's
-    DFSPH on core 0, started together; returns one row per run."""
+    """Each FLOW_PAIRS entry with a SPlisHSPlasH target: hybridsph DFSPH on core 1 (1 rank, no
+    mpirun) and SPlisHSPlasH's DFSPH on core 0, started together. The entries without one run
+    two at a time, hybridsph on both cores, so that every run carries a busy neighbour core (a
+    core alone ran up to 30 % faster: docs/benchmarks.md, "what this machine lets a 2-rank run
+    show"). Returns one row per run."""
     rows = []
     sph_env = dict(env, LD_PRELOAD=GLDISPATCH)
-    for k, (label, overrides, max_error) in enumerate(FLOW_PAIRS):
+
+    def hybridsph_run(k, core):
+        label, overrides, _ = FLOW_PAIRS[k]
         hout = os.path.join(tmp, f"flow{k}_hybridsph")
         os.makedirs(hout)
-        hcmd = ["taskset", "-c", "1", BINARY, CASE, "--output", hout, "--quiet", "--set",
+        hcmd = ["taskset", "-c", str(core), BINARY, CASE, "--output", hout, "--quiet", "--set",
                 "method.type=dfsph", "--set", f"time.end={end}", "--set",
                 f"output.interval={sample_interval(end)}"]
         for o in overrides:
             hcmd += ["--set", o]
         print(f"DFSPH over the flow to t = {end} s: {label} ...", flush=True)
-        procs = [("hybridsph",) + start_timed(hcmd, hout, env)]
-        if max_error is not None:
-            sout = os.path.join(tmp, f"flow{k}_splishsplash")
-            os.makedirs(sout)
-            procs.append(("SPlisHSPlasH",) + start_timed(
-                splishsplash_command("dfsph", end, sout, max_error), sout, sph_env))
-        for code, proc, tfile in procs:
+        return ("hybridsph", k, hout) + start_timed(hcmd, hout, env)
+
+    # Batches: an entry with its SPlisHSPlasH run, or up to two hybridsph-only entries.
+    batches, alone = [], []
+    for k, (_, _, max_error) in enumerate(FLOW_PAIRS):
+        if max_error is None:
+            alone.append(k)
+            if len(alone) == 2:
+                batches.append(alone)
+                alone = []
+        else:
+            batches.append([k])
+    if alone:
+        batches.append(alone)
+    for batch in batches:
+        procs = []
+        for n, k in enumerate(batch):
+            procs.append(hybridsph_run(k, 1 if n == 0 else 0))
+            max_error = FLOW_PAIRS[k][2]
+            if max_error is not None:
+                sout = os.path.join(tmp, f"flow{k}_splishsplash")
+                os.makedirs(sout)
+                procs.append(("SPlisHSPlasH", k, sout) + start_timed(
+                    splishsplash_command("dfsph", end, sout, max_error), sout, sph_env))
+        for code, k, out, proc, tfile in procs:
             rc = proc.wait()
             _, cpu = read_time(tfile)
             if code == "hybridsph":
-                s = json.load(open(os.path.join(hout, "summary.json")))
+                s = json.load(open(os.path.join(out, "summary.json")))
                 c = s.get("counters", {}).get("dfsph_density_iterations", {})
                 r = {"time": s["time"], "steps": s["steps"], "cpu": cpu, "wall": s["wall_seconds"],
-                     "samples": hybridsph_densities(hout), "passes": c.get("mean"), "rc": rc,
+                     "samples": hybridsph_densities(out), "passes": c.get("mean"), "rc": rc,
                      "removed": (s.get("removed") or {}).get("fluid", 0)}
             else:
                 if rc != 0:
                     print(f"SPlisHSPlasH failed (exit {rc})", file=sys.stderr)
                     continue
-                r = json.load(open(os.path.join(sout, "result.json")))
-            rows.append(flow_row(code, label, r))
+                r = json.load(open(os.path.join(out, "result.json")))
+            rows.append(flow_row(code, FLOW_PAIRS[k][0], r))
     return rows
 
 
@@ -682,7 +709,8 @@ def write_flow(args, rows, load_before, load_after):
             f"`scripts/bench.py {' '.join(sys.argv[1:])}` — cases/dam_break_3d.yaml with DFSPH to "
             f"t = {args.end} s (or as far as the run got), release build; hybridsph on 1 rank pinned "
             "to core 1 (no mpirun), SPlisHSPlasH 2.19 (bench.py's scene, 1 thread) on core 0, each "
-            "pair started together, so that both carry the same machine load. CPU s: hybridsph the "
+            "pair started together, so that both carry the same machine load; the rows without "
+            "SPlisHSPlasH two at once, the second on core 0. CPU s: hybridsph the "
             "process's user + sys (set-up and a snapshot every "
             f"{sample_interval(args.end):g} s included), SPlisHSPlasH its stepping loop's process "
             "time; wall s: each code's own loop. Density error as in the table above, sampled "
