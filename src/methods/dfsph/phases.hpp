@@ -392,7 +392,7 @@ class DfsphSolver {
       const std::uint32_t i = fluid_[fi];
       P[i] = residual_[fi] > 0.0 ? warm * P[i] : 0.0;
     }
-    wall_geometry(ctx, density);
+    if (!density) wall_geometry(ctx);  // once per step: the density solve reuses it
     publish_pressure(ctx, P, density);
     apply_pressure(ctx, P, dt, density);
     ExactErrorSum error = residuals(ctx, density, dt);
@@ -403,7 +403,7 @@ class DfsphSolver {
            r.iterations < s_.max_iterations) {
       // The walls' P from the P every particle (local or ghost) had after the last pass, then
       // the fluid's update: one refresh sends both (the walls lag one pass behind the fluid).
-      wall_pressure(ctx, P);
+      wall_pressure(ctx, P, density);
       for (std::size_t fi = 0; fi < fluid_.size(); ++fi)
         P[fluid_[fi]] += step * alpha_[fi] * residual_[fi];
       ctx.refresh_ghosts({density ? Field::Pressure : Field::DivPressure});
@@ -430,20 +430,23 @@ class DfsphSolver {
   void publish_pressure(StepContext<D>& ctx, std::vector<double>& P, bool density) {
     const Field field = density ? Field::Pressure : Field::DivPressure;
     ctx.refresh_ghosts({field});  // fluid P, which the walls extrapolate
-    wall_pressure(ctx, P);
+    wall_pressure(ctx, P, density);
     ctx.refresh_ghosts({field});  // wall P, for the force
   }
 
   /// P_b = max(0, (sum_f P_f W_bf + g . sum_f (x_b - x_f) W_bf) / sum_f W_bf) over the fluid
   /// neighbours f of each local wall particle b (0 without any), the walls at rest; g only in
   /// the density solver (the divergence solver's P balances no body force). The positions do
-  /// not move within a step, so wall_geometry() sums what does not depend on P once per solve:
-  /// the walls with fluid partners, their sum_f W_bf and g . sum_f (x_b - x_f) W_bf.
-  void wall_geometry(StepContext<D>& ctx, bool density) {
+  /// not move within a step, so wall_geometry() sums what does not depend on P once per step,
+  /// in the divergence solve (the density solve reuses it; once per solve, it was 2 % of a
+  /// DFSPH run): the walls with fluid partners, their sum_f W_bf and g . sum_f (x_b - x_f) W_bf.
+  /// The divergence solve adds +0 instead of the body term, bitwise the body term it summed
+  /// with g = 0 (+0 + -0 is +0).
+  void wall_geometry(StepContext<D>& ctx) {
     const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     Vec<D> g;
-    for (int a = 0; a < D; ++a) g[a] = density ? s_.gravity[a] : 0.0;
+    for (int a = 0; a < D; ++a) g[a] = s_.gravity[a];
     walls_.clear();
     wall_den_.clear();
     wall_body_.clear();
@@ -479,7 +482,7 @@ class DfsphSolver {
       }
     }
   }
-  void wall_pressure(StepContext<D>& ctx, std::vector<double>& P) const {
+  void wall_pressure(StepContext<D>& ctx, std::vector<double>& P, bool density) const {
     const auto& p = ctx.particles;
     const auto& nl = ctx.neighbours;
     for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -489,7 +492,7 @@ class DfsphSolver {
       nl.for_each(b, [&](std::uint32_t j, std::size_t) {
         if (p.kind[j] == Kind::Fluid) num += P[j] * static_cast<double>(*wbf++);
       });
-      P[b] = std::max(0.0, (num + wall_body_[w]) / wall_den_[w]);
+      P[b] = std::max(0.0, (num + (density ? wall_body_[w] : 0.0)) / wall_den_[w]);
     }
   }
 
