@@ -299,11 +299,12 @@ class DfsphSolver {
     const auto allowed = [&](double r) { return std::max(closing, s_.wall_approach * (r - core)); };
     double vmax = 0.0, amax = 0.0, limit = std::numeric_limits<double>::infinity();
     std::vector<std::uint32_t> walls;  // one particle's wall partners, in list order
-    for (const std::uint32_t i : fluid_) {
+    for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
+      const std::uint32_t i = fluid_[fi];
       const Vec<D> v = p.v[i] + dt * p.a[i];
       vmax = std::max(vmax, v.norm());
       amax = std::max(amax, p.a[i].norm());
-      if (r0 <= 0.0) continue;
+      if (r0 <= 0.0 || !near_wall_[fi]) continue;  // no wall partner: no wall limit
       walls.clear();
       double r2_min = std::numeric_limits<double>::infinity();
       nl.for_each(i, [&](std::uint32_t b, std::size_t) {
@@ -530,13 +531,17 @@ class DfsphSolver {
     const auto& nl = ctx.neighbours;
     const double inv_rho0 = 1.0 / s_.rho0;
     size_for(residual_, fluid_.size());
-    if constexpr (kFactors) size_for(alpha_, fluid_.size());
+    if constexpr (kFactors) {
+      size_for(alpha_, fluid_.size());
+      size_for(near_wall_, fluid_.size());
+    }
     ExactErrorSum error;
     for (std::size_t fi = 0; fi < fluid_.size(); ++fi) {
       const std::uint32_t i = fluid_[fi];
       const double Vi = p.m[i] * inv_rho0;
       double div = 0.0, sum_sq = 0.0;
       Vec<D> sum = Vec<D>::Zero();
+      [[maybe_unused]] std::uint8_t walled = 0;  // a wall among the pairs (kFactors)
       nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
         const Vec<D> xij = p.x[i] - p.x[j];
         const double vg = p.m[j] * inv_rho0 * nl.g(k);  // V_j grad W_ij = vg x_ij
@@ -546,8 +551,11 @@ class DfsphSolver {
           sum += vg * xij;
           if (p.kind[j] == Kind::Fluid)
             sum_sq += Vi * p.m[j] * inv_rho0 * (nl.g(k) * nl.g(k)) * xij.squaredNorm();
+          else
+            walled = 1;
         }
       });
+      if constexpr (kFactors) near_wall_[fi] = walled;
       if constexpr (kFactors) {
         const double denom = sum.squaredNorm() + sum_sq;
         alpha_[fi] = denom > 0.0 ? 1.0 / denom : 0.0;
@@ -574,6 +582,10 @@ class DfsphSolver {
   // per local fluid particle, indexed by its position fi in fluid_ (the walls need none).
   std::vector<std::uint32_t> fluid_;
   std::vector<double> alpha_, residual_;
+  /// Whether the particle has a wall among its pairs this step (set with alpha_): step_limit()
+  /// looks for wall partners only there (the search over every fluid particle's pairs was
+  /// 2-3 % of a DFSPH run on the 3D dam break).
+  std::vector<std::uint8_t> near_wall_;
   std::vector<Vec<D>> v_start_;
   std::vector<std::uint32_t> walls_;          ///< local walls with fluid partners
   std::vector<double> wall_den_, wall_body_;  ///< their sum_f W_bf, g . sum_f x_bf W_bf
