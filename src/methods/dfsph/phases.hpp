@@ -600,8 +600,8 @@ class DfsphDivergencePhase : public Phase<D> {
   explicit DfsphDivergencePhase(std::shared_ptr<DfsphSolver<D>> solver)
       : solver_(std::move(solver)) {}
   std::string name() const override { return "dfsph-divergence"; }
-  /// W only in the summation density (summed by the list) and the walls' W_bf (computed per
-  /// solve by wall_geometry()): no W per pair.
+  /// W only in the summation density (summed by the list) and the walls' W_bf (computed once
+  /// per step by wall_geometry()): no W per pair.
   bool cached_w() const override { return false; }
   bool summed_density() const override { return true; }
   /// The walls' pressure sums over their fluid partners only (wall_pressure()).
@@ -632,8 +632,8 @@ class DfsphDensityPhase : public Phase<D> {
  public:
   explicit DfsphDensityPhase(std::shared_ptr<DfsphSolver<D>> solver) : solver_(std::move(solver)) {}
   std::string name() const override { return "dfsph-density"; }
-  /// W only in the summation density (summed by the list) and the walls' W_bf (computed per
-  /// solve by wall_geometry()): no W per pair.
+  /// W only in the summation density (summed by the list) and the walls' W_bf (computed once
+  /// per step by wall_geometry()): no W per pair.
   bool cached_w() const override { return false; }
   bool summed_density() const override { return true; }
   bool wall_fluid_partners_only() const override { return true; }
