@@ -76,6 +76,10 @@ class Dfsph : public MethodOf<Dfsph> {
     if (p.wall_force && c.walls.any() && c.walls.repulsion_strength != 0)  // WallRepulsion's r0
       s.wall_range =
           (c.walls.repulsion_range > 0 ? c.walls.repulsion_range : kWallRepulsionRange) * c.dx;
+    if (s.wall_range > 0)  // WallRepulsion's D (add_wall_repulsion)
+      s.wall_strength =
+          (c.walls.repulsion_strength >= 0 ? c.walls.repulsion_strength : kWallRepulsionStrength) *
+          r.v_ref * r.v_ref;
     s.wall_step = p.wall_step;
     s.wall_approach = p.wall_approach;
     s.cfl = p.cfl > 0 ? p.cfl : c.time.cfl;

@@ -72,6 +72,11 @@
 // threw it out (thin sheet: diverged at step 8). wall_approach 0 is the limit of 2026-12-17
 // (wall_step dx / u alone); 0.3 let the thin sheet's energy rise by 2.8 %, 0.5 diverged
 // (docs/method.md, "DFSPH's step limit"). The limit is saved in checkpoints.
+// Both the wall limit and the force criterion look at where the step ends (2026-12-22, issue 8):
+// the step is fixed before its phases run, so a limit taken at the step's start positions, and
+// from its accelerations alone, describes the step already under way and reaches the next one
+// a step late. A spray particle sliding along a wall at 6 m/s was carried to 0.82 dx of a wall
+// particle that way and thrown back at 20 m/s (docs/method.md, "A step late").
 //
 // Warm start (SPlisHSPlasH's USE_WARMSTART / USE_WARMSTART_V): each solver starts from half of
 // its last step's P, where that particle's residual at the base velocity is positive, else 0;
@@ -131,6 +136,8 @@ struct DfsphSettings {
   /// (step_limit()), so that the force's stiff core is resolved; then the CFL estimate
   /// cfl min(h / |v|, sqrt(h / |a|)) is taken here too (a phase's limit replaces the stepper's).
   double wall_range = 0.0;
+  /// The wall force's strength D (m^2/s^2): the force criterion takes it where the step ends.
+  double wall_strength = 0.0;
   double wall_step = 0.05;
   double wall_approach = 0.2;  ///< 0: the pair's step is wall_step r0 / u alone
   double cfl = 0.25;
@@ -277,11 +284,12 @@ class DfsphSolver {
   };
 
   /// The next step's limit (settings: wall_range): the CFL estimate from the step's end
-  /// velocity v + dt a and its a, and the wall limit on the straight path x_i + v t. With
+  /// velocity v = v_i + dt a_i and the larger of |a_i| and the wall force at the step's end
+  /// position x = x_i + dt v, and the wall limit on the straight path x + v t from there. With
   /// A(r) = max(wall_step r0, wall_approach (r - 0.75 r0)), r_min fluid particle i's distance
   /// to its nearest wall partner and R = r_min - A(r_min), the step is at most the time t_b at
-  /// which the path reaches |x_ib + v t| = R, for every wall partner b with closing speed
-  /// u = -(v . x_ib) / r > 0 and r - dt u < 1.5 r0 (the pairs of the limit before):
+  /// which the path reaches |x_ib + v t| = R (x_ib = x - x_b), for every wall partner b with
+  /// closing speed u = -(v . x_ib) / r > 0 and r - dt u < 1.5 r0 (the pairs of the limit before):
   ///   t_b = (r^2 - R^2) / (r u + sqrt(r^2 u^2 - |v|^2 (r^2 - R^2))),
   /// none where the path passes b farther than R (negative root). So within a step i's distance
   /// to the nearest wall particle (the distance to the union of the force's cores, plus 0.75 r0)
@@ -305,19 +313,34 @@ class DfsphSolver {
       vmax = std::max(vmax, v.norm());
       amax = std::max(amax, p.a[i].norm());
       if (r0 <= 0.0 || !near_wall_[fi]) continue;  // no wall partner: no wall limit
+      // Where this step ends (the stepper's x += dt v, bitwise): the next step's path starts
+      // there. From x_i instead, the limit described the path of the step already fixed.
+      const Vec<D> x = p.x[i] + dt * v;
       walls.clear();
       double r2_min = std::numeric_limits<double>::infinity();
       nl.for_each(i, [&](std::uint32_t b, std::size_t) {
         if (p.kind[b] == Kind::Fluid) return;
         walls.push_back(b);
-        r2_min = std::min(r2_min, (p.x[i] - p.x[b]).squaredNorm());
+        r2_min = std::min(r2_min, (x - p.x[b]).squaredNorm());
       });
       if (walls.empty()) continue;
+      // The force criterion on the wall force where the step ends (exact: the walls do not
+      // move): |a| of this step misses a particle that this step carries into the force's
+      // stiff core, whose next step would otherwise be set before its force is known.
+      Vec<D> a_wall = Vec<D>::Zero();
+      for (const std::uint32_t b : walls) {
+        const Vec<D> xib = x - p.x[b];
+        const double r2 = xib.squaredNorm();
+        if (r2 >= r0 * r0 || r2 <= 0.0) continue;
+        const double q2 = r0 * r0 / r2, q4 = q2 * q2, q12 = q4 * q4 * q4;
+        a_wall += (s_.wall_strength * (q12 - q4) / r2) * xib;
+      }
+      amax = std::max(amax, a_wall.norm());
       const double r_min = std::sqrt(r2_min);
       const double reach = r_min - allowed(r_min);  // R
       const double v2 = v.squaredNorm();
       for (const std::uint32_t b : walls) {
-        const Vec<D> xib = p.x[i] - p.x[b];
+        const Vec<D> xib = x - p.x[b];
         const double r = xib.norm();
         const double s = -v.dot(xib);  // r u
         if (s <= 0.0 || r <= 0.0 || r - dt * s / r >= 1.5 * r0) continue;
