@@ -611,8 +611,8 @@ FLOW_PAIRS = [
     ("a 0.1 % target, hybridsph at SPlisHSPlasH's CFL number (`time.cfl` 0.4: dt <= 0.4 dx / "
      "v, SPlisHSPlasH's cflFactor 1 x 0.4 x diameter / v)",
      ["method.density_error=0.001", "time.cfl=0.4"], None),
-    ("a 0.1 % target, hybridsph at `time.cfl` 0.5 (the fastest measured at <= 0.1 %: 839-854 "
-     "steps against 923-981 at 0.4, docs/benchmarks.md, 2026-12-22 05:18-08:18)",
+    ("a 0.1 % target, hybridsph at `time.cfl` 0.5 (the fastest measured at <= 0.1 %: 853-889 "
+     "steps in four rounding variants against 950-993 at 0.4, docs/method.md, \"A step late\")",
      ["method.density_error=0.001", "time.cfl=0.5"], None),
 ]
 FLOW_BEGIN, FLOW_END = "<!-- bench.py --flow: begin -->", "<!-- bench.py --flow: end -->"
