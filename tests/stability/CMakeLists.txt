@@ -82,7 +82,10 @@ stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fas
 # 0.45 %), wall impact +0.352, thin sheet +0.368 dx. Without the force: +0.0003, +0.270,
 # -0.082, +0.232, -0.034 dx. With method.wall_approach 0.2 (the default since 2026-12-17
 # evening, docs/method.md "Walls"): thin sheet +0.387 dx (energy 0.20 %), wall impact +0.365,
-# slosh impact +0.359 (0.50 %), drop +0.363 dx; the dam break passes (2 ranks).
+# slosh impact +0.359 (0.50 %), drop +0.363 dx; the dam break passes (2 ranks). With the step
+# limit taken where the step ends (2026-12-22, docs/method.md "A step late"), 2 ranks: thin sheet
+# +0.372 dx (energy 0.40 %), wall impact +0.387, slosh impact +0.362 (0.55 %), drop +0.363, dam
+# break +0.322 dx; slow variants all pass, the thin sheet's at +0.269 dx (energy 0.50 %).
 # eos dam break, slow variant (dx 0.02 m, to t = 1.2 s; label slow, not in CI): the fluid comes
 # to 0.226 dx from a face at t = 0.7063 s (12,908 steps, max density error 7.92 %), under the
 # 0.25 dx bound (measured 2026-12-17 on main at c5b32cf and on the branch mem2: the same figures).
