@@ -150,6 +150,10 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
       {"neighbour_list_bytes_max_rank", r.list_bytes_max},
       {"particle_array_bytes_max_rank", r.particle_bytes_max}};
   j["max_density_error"] = r.max_density_error;
+  j["max_speed"] = {{"speed", r.max_speed},
+                    {"time", r.max_speed_time},
+                    {"v_ref", r.resolved.v_ref},
+                    {"bound", r.resolved.speed_bound}};
   j["final_density_error"] = b.max_density_error;
   if (r.n_wall > 0)  // docs/method.md, "Walls": every step's minimum over the fluid, in dx
     j["walls"] = {{"min_wall_distance", r.min_wall_distance},
@@ -216,6 +220,10 @@ void print_report(std::FILE* out, const RunReport& r) {
                "fluid mass), carrying {:.6g} J\n",
                r.n_fluid_removed, r.n_fluid_removed > 1 ? "s" : "", r.removed.mass,
                r.first.mass > 0 ? 100.0 * r.removed.mass / r.first.mass : 0.0, r.removed.total());
+  fmt::print(out,
+             "  fastest fluid particle {:.3g} m/s (t = {:.4g} s; v_ref {:.3g} m/s, watchdog bound "
+             "{:.3g} m/s)\n",
+             r.max_speed, r.max_speed_time, r.resolved.v_ref, r.resolved.speed_bound);
   fmt::print(out, "  max density error {:.3g} %; energy {:.6g} J -> {:.6g} J; mass {:.6g} kg\n",
              100.0 * r.max_density_error, r.first.total(), r.last.total(), r.last.mass);
 }

@@ -202,6 +202,8 @@ struct LoopState {
   double min_wall_distance = std::numeric_limits<double>::infinity();
   double min_wall_particle_distance = std::numeric_limits<double>::infinity();
   double min_wall_time = 0.0;
+  /// Largest fluid speed at the start of any step (StepMaxima::v, the CFL's), and when.
+  double max_speed = 0.0, max_speed_time = 0.0;
   /// Largest E(t) - E(0) of the booked total energy over the run's steps, and when.
   double max_energy_rise = -std::numeric_limits<double>::infinity();
   double max_energy_rise_time = 0.0;
@@ -316,6 +318,10 @@ class Simulation {
       StepMaxima maxima;
       timers_.time(t_int, [&] {
         maxima = step_maxima(st.step);
+        if (maxima.v > st.max_speed) {
+          st.max_speed = maxima.v;
+          st.max_speed_time = st.time;
+        }
         // The steps left to t_end share the remaining time evenly, so the run never ends on a
         // sliver of a step (PCISPH's pressure scales like 1/dt^2).
         const double remaining = t_end - st.time;
@@ -621,6 +627,8 @@ class Simulation {
     state["min_wall_time"] = exact(st.min_wall_time);
     state["max_energy_rise"] = exact(st.max_energy_rise);
     state["max_energy_rise_time"] = exact(st.max_energy_rise_time);
+    state["max_speed"] = exact(st.max_speed);
+    state["max_speed_time"] = exact(st.max_speed_time);
     state["first"] = st.first ? to_json(*st.first) : nlohmann::json();
     state["last"] = to_json(st.last);
     state["rebalances"] = rebalances_;
@@ -729,6 +737,10 @@ class Simulation {
         st.min_wall_time = exact(state.at("min_wall_time"));
         st.max_energy_rise = exact(state.at("max_energy_rise"));
         st.max_energy_rise_time = exact(state.at("max_energy_rise_time"));
+      }
+      if (state.contains("max_speed")) {  // checkpoints from before 2026-12-22: absent
+        st.max_speed = exact(state.at("max_speed"));
+        st.max_speed_time = exact(state.at("max_speed_time"));
       }
       if (!state.at("first").is_null()) st.first = diagnostics_of(state.at("first"));
       st.last = diagnostics_of(state.at("last"));
@@ -1753,6 +1765,8 @@ class Simulation {
     r.min_wall_time = state_.min_wall_time;
     r.max_energy_rise = state_.max_energy_rise;
     r.max_energy_rise_time = state_.max_energy_rise_time;
+    r.max_speed = state_.max_speed;
+    r.max_speed_time = state_.max_speed_time;
     r.snapshots = static_cast<int>(snapshots_.size());
     r.resolved = resolved_;
     return r;

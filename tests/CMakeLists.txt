@@ -35,7 +35,8 @@ file(GLOB MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.c
 foreach(src ${MPI_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_main.cpp)
-  target_link_libraries(${name} PRIVATE hybridsph_core hybridsph_warnings GTest::gtest)
+  target_link_libraries(${name} PRIVATE hybridsph_core hybridsph_warnings GTest::gtest
+                                        nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE HYBRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set(rank_counts 1 2 3)

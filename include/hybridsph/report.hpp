@@ -85,6 +85,9 @@ struct RunReport {
   double min_wall_distance = 0.0, min_wall_particle_distance = 0.0, min_wall_time = 0.0;
   /// Largest E(t) - E(0) of Diagnostics::total() over every step, and its time.
   double max_energy_rise = 0.0, max_energy_rise_time = 0.0;
+  /// Largest fluid speed at the start of any step [m/s], and its time: a particle thrown out
+  /// of the flow shows here long before the watchdog's speed bound (Resolved::speed_bound).
+  double max_speed = 0.0, max_speed_time = 0.0;
   Resolved resolved;
 };
 

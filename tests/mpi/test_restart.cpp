@@ -16,6 +16,8 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <string>
 
@@ -105,6 +107,15 @@ void expect_restart_bitwise(const std::string& yaml, const std::string& tag) {
     }
     const std::string summary = read_text(dir / "parts" / "summary.json");
     EXPECT_NE(summary.find("\"completed\""), std::string::npos);
+    // The run's records that span the checkpoint (largest speed, closest approach to a wall,
+    // largest density error): the restarted run's are the uninterrupted run's.
+    const auto whole_summary = nlohmann::json::parse(read_text(dir / "whole" / "summary.json"));
+    const auto parts_summary = nlohmann::json::parse(summary);
+    EXPECT_GT(whole_summary.at("max_speed").at("speed").get<double>(), 0.0);
+    for (const char* key : {"max_speed", "walls", "max_density_error"})  // no walls: both absent
+      EXPECT_EQ(whole_summary.value(key, nlohmann::json()),
+                parts_summary.value(key, nlohmann::json()))
+          << key << " differs after the restart";
     std::filesystem::remove_all(dir);
   }
   MPI_Barrier(MPI_COMM_WORLD);
