@@ -73,13 +73,10 @@ class Dfsph : public MethodOf<Dfsph> {
     s.max_iterations = p.max_iterations;
     s.relaxation = p.relaxation;
     s.warm_start = p.warm_start;
-    if (p.wall_force && c.walls.any() && c.walls.repulsion_strength != 0)  // WallRepulsion's r0
-      s.wall_range =
-          (c.walls.repulsion_range > 0 ? c.walls.repulsion_range : kWallRepulsionRange) * c.dx;
-    if (s.wall_range > 0)  // WallRepulsion's D (add_wall_repulsion)
-      s.wall_strength =
-          (c.walls.repulsion_strength >= 0 ? c.walls.repulsion_strength : kWallRepulsionStrength) *
-          r.v_ref * r.v_ref;
+    if (p.wall_force && wall_repulsion_on(c)) {  // WallRepulsion's r0 and D
+      s.wall_range = wall_repulsion_range(c);
+      s.wall_strength = wall_repulsion_strength(c, r);
+    }
     s.wall_step = p.wall_step;
     s.wall_approach = p.wall_approach;
     s.cfl = p.cfl > 0 ? p.cfl : c.time.cfl;

@@ -100,6 +100,7 @@
 #pragma once
 
 #include "hybridsph/phase.hpp"
+#include "methods/shared/boundary.hpp"
 #include "methods/shared/density.hpp"
 
 #include <mpi.h>
@@ -324,6 +325,9 @@ class DfsphSolver {
         r2_min = std::min(r2_min, (x - p.x[b]).squaredNorm());
       });
       if (walls.empty()) continue;
+      const double r_min = std::sqrt(r2_min);
+      const double reach = r_min - allowed(r_min);  // R
+      const double v2 = v.squaredNorm();
       // The force criterion on the wall force where the step ends (exact: the walls do not
       // move): |a| of this step misses a particle that this step carries into the force's
       // stiff core, whose next step would otherwise be set before its force is known.
@@ -331,17 +335,9 @@ class DfsphSolver {
       for (const std::uint32_t b : walls) {
         const Vec<D> xib = x - p.x[b];
         const double r2 = xib.squaredNorm();
-        if (r2 >= r0 * r0 || r2 <= 0.0) continue;
-        const double q2 = r0 * r0 / r2, q4 = q2 * q2, q12 = q4 * q4 * q4;
-        a_wall += (s_.wall_strength * (q12 - q4) / r2) * xib;
-      }
-      amax = std::max(amax, a_wall.norm());
-      const double r_min = std::sqrt(r2_min);
-      const double reach = r_min - allowed(r_min);  // R
-      const double v2 = v.squaredNorm();
-      for (const std::uint32_t b : walls) {
-        const Vec<D> xib = x - p.x[b];
-        const double r = xib.norm();
+        if (r2 < r0 * r0 && r2 > 0.0)
+          a_wall += wall_repulsion_pair(r2, r0 * r0, s_.wall_strength).scale * xib;
+        const double r = std::sqrt(r2);
         const double s = -v.dot(xib);  // r u
         if (s <= 0.0 || r <= 0.0 || r - dt * s / r >= 1.5 * r0) continue;
         if (reach <= 0.0) {
@@ -352,6 +348,7 @@ class DfsphSolver {
         const double disc = s * s - v2 * c;
         if (disc >= 0.0) limit = std::min(limit, c / (s + std::sqrt(disc)));
       }
+      amax = std::max(amax, a_wall.norm());
     }
     const double h = s_.smoothing;
     if (vmax > 0.0) limit = std::min(limit, s_.cfl * h / vmax);
@@ -578,8 +575,8 @@ class DfsphSolver {
             walled = 1;
         }
       });
-      if constexpr (kFactors) near_wall_[fi] = walled;
       if constexpr (kFactors) {
+        near_wall_[fi] = walled;
         const double denom = sum.squaredNorm() + sum_sq;
         alpha_[fi] = denom > 0.0 ? 1.0 / denom : 0.0;
       }

@@ -63,6 +63,17 @@ void symmetric_pressure_acceleration(const Particles<D>& p, const NeighbourList<
     if (p.kind[i] == Kind::Fluid) out[i] = symmetric_pressure_acceleration(p, nl, W, rho0, i);
 }
 
+/// One fluid-wall pair of WallRepulsion's force (below) at squared distance r2 < r0_2, r2 > 0:
+/// the acceleration is scale (x_i - x_b), the energy per unit mass energy. The one formula of
+/// WallRepulsion and of DFSPH's step limit, which evaluates the force where a step ends.
+struct WallPair {
+  double scale, energy;
+};
+inline WallPair wall_repulsion_pair(double r2, double r0_2, double strength) {
+  const double q2 = r0_2 / r2, q4 = q2 * q2, q12 = q4 * q4 * q4;
+  return {strength * (q12 - q4) / r2, strength * ((q12 - 1.0) / 12.0 - (q4 - 1.0) / 4.0)};
+}
+
 /// Monaghan (1994, "Simulating free surface flows with SPH", J. Comput. Phys. 110, 399, eq.
 /// 4.1)'s short-range boundary force, a Lennard-Jones pair force per unit mass between a fluid
 /// particle i and a boundary particle b closer than r0:
@@ -104,9 +115,9 @@ class WallRepulsion : public Phase<D> {
         const Vec<D> xib = p.x[i] - p.x[b];
         const double r2 = xib.squaredNorm();
         if (r2 >= r0_2 || r2 <= 0.0) return;
-        const double q2 = r0_2 / r2, q4 = q2 * q2, q12 = q4 * q4 * q4;
-        acc += (D_ * (q12 - q4) / r2) * xib;
-        u += D_ * ((q12 - 1.0) / 12.0 - (q4 - 1.0) / 4.0);
+        const WallPair f = wall_repulsion_pair(r2, r0_2, D_);
+        acc += f.scale * xib;
+        u += f.energy;
         pairs += 1.0;
       });
       p.a[i] += acc;
@@ -126,16 +137,26 @@ class WallRepulsion : public Phase<D> {
 inline constexpr double kWallRepulsionRange = 1.0;
 inline constexpr double kWallRepulsionStrength = 2.5;
 
+/// Whether the case has the wall force (walls, and strength not 0), its range r0 and its
+/// strength D.
+inline bool wall_repulsion_on(const Case& c) {
+  return c.walls.any() && c.walls.repulsion_strength != 0;
+}
+inline double wall_repulsion_range(const Case& c) {
+  return (c.walls.repulsion_range > 0 ? c.walls.repulsion_range : kWallRepulsionRange) * c.dx;
+}
+inline double wall_repulsion_strength(const Case& c, const Resolved& r) {
+  return (c.walls.repulsion_strength >= 0 ? c.walls.repulsion_strength : kWallRepulsionStrength) *
+         r.v_ref * r.v_ref;
+}
+
 /// The wall force every liquid method adds (WallRepulsion), or none without walls or with
 /// strength 0.
 template <int D>
 void add_wall_repulsion(const Case& c, const Resolved& r, PhaseList<D>& phases) {
-  if (!c.walls.any()) return;
-  const double range = c.walls.repulsion_range > 0 ? c.walls.repulsion_range : kWallRepulsionRange;
-  const double strength =
-      c.walls.repulsion_strength >= 0 ? c.walls.repulsion_strength : kWallRepulsionStrength;
-  if (strength == 0) return;
-  phases.push_back(std::make_unique<WallRepulsion<D>>(range * c.dx, strength * r.v_ref * r.v_ref));
+  if (!wall_repulsion_on(c)) return;
+  phases.push_back(
+      std::make_unique<WallRepulsion<D>>(wall_repulsion_range(c), wall_repulsion_strength(c, r)));
 }
 
 }  // namespace hybridsph
