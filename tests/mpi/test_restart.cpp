@@ -30,7 +30,11 @@ using testing::shared_temp_dir;
 constexpr std::int64_t kSteps = 120;     // the whole run (time.max_steps)
 constexpr std::int64_t kInterrupt = 47;  // SIGUSR1 during this step: checkpoint after it
 
-void expect_restart_bitwise(const std::string& yaml, const std::string& tag) {
+/// fastest_first: the case is fastest at its start, so that the largest speed of the whole
+/// run lies before the interrupt, where only the checkpoint can carry it to the restarted run
+/// (in a run that speeds up the restarted run finds its largest speed again by itself).
+void expect_restart_bitwise(const std::string& yaml, const std::string& tag,
+                            bool fastest_first = false) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -112,6 +116,10 @@ void expect_restart_bitwise(const std::string& yaml, const std::string& tag) {
     const auto whole_summary = nlohmann::json::parse(read_text(dir / "whole" / "summary.json"));
     const auto parts_summary = nlohmann::json::parse(summary);
     EXPECT_GT(whole_summary.at("max_speed").at("speed").get<double>(), 0.0);
+    if (fastest_first) {
+      EXPECT_EQ(whole_summary.at("max_speed").at("time").get<double>(), 0.0)
+          << "the case must be fastest before the interrupt";
+    }
     for (const char* key : {"max_speed", "walls", "max_density_error"})  // no walls: both absent
       EXPECT_EQ(whole_summary.value(key, nlohmann::json()),
                 parts_summary.value(key, nlohmann::json()))
@@ -152,6 +160,22 @@ TEST(RestartTest, DfsphBitwise) {
 effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 )",
                          "restart_dfsph");
+}
+
+// A column thrown upwards, slowed by gravity: fastest at the start, so the restarted run's
+// largest speed (summary max_speed) is the checkpoint's record, not one it meets again.
+TEST(RestartTest, RecordsBeforeTheInterrupt) {
+  expect_restart_bitwise(R"(
+dimension: 2
+domain: {lo: [0, 0], hi: [0.8, 1.0]}
+resolution: {dx: 0.025}
+kernel: {type: cubic, support: 2.6}
+fluid: [{box: {lo: [0.2, 0.1], hi: [0.45, 0.45]}, velocity: [0, 1.5]}]
+material: {rho0: 1000}
+method: {type: wcsph}
+effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
+)",
+                         "restart_records", /*fastest_first=*/true);
 }
 
 // The hybrid: Newmark's a_prev, the clamp's heat (internal energy) cross the checkpoint.
