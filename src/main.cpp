@@ -41,6 +41,10 @@ constexpr const char* kUsage =
     "  --quiet             no progress lines\n"
     "  --skin FRACTION     Verlet skin of the neighbour lists, in units of the support radius\n"
     "                      (default 0.2; 0 rebuilds them every step)\n"
+    "  --list-reuse relative|verlet\n"
+    "                      when the lists are kept: while neighbouring cells' particles have\n"
+    "                      moved apart by at most the skin (relative, the default), or only\n"
+    "                      while no particle has moved more than half of it (verlet)\n"
     "  --version           prints the version\n"
     "  --help              prints this text\n"
     "Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
@@ -54,6 +58,7 @@ struct Args {
   bool validate = false, version = false, help = false, quiet = false, overwrite = false;
   double max_memory_gb = 0.0;          ///< 0: the default bound
   double skin = -1.0;                  ///< < 0: the default
+  std::string list_reuse;              ///< empty: the default
   double checkpoint_every_wall = 0.0;  ///< seconds; 0: none
 };
 
@@ -63,8 +68,9 @@ struct Args {
 constexpr char kMark = '\x1f';
 
 /// The options that take a value.
-const std::vector<std::string> kValueOptions{"--output", "--set",     "--max-memory",
-                                             "--skin",   "--restart", "--checkpoint-every-wall"};
+const std::vector<std::string> kValueOptions{"--output",    "--set",     "--max-memory",
+                                             "--skin",      "--restart", "--checkpoint-every-wall",
+                                             "--list-reuse"};
 
 std::vector<std::string> marked_words(int argc, char** argv) {
   std::vector<std::string> words;
@@ -128,6 +134,8 @@ Args parse_args(int argc, char** argv) {
   app.add_flag("--overwrite", a.overwrite)->disable_flag_override();
   std::string max_memory, skin;
   app.add_option("--skin", skin)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--list-reuse", a.list_reuse)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.add_option("--max-memory", max_memory)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   std::string every_wall;
   app.add_option("--checkpoint-every-wall", every_wall)
@@ -163,6 +171,10 @@ Args parse_args(int argc, char** argv) {
     if (end == skin.c_str() || *end != 0 || !(a.skin >= 0.0 && a.skin <= 1.0))
       throw std::invalid_argument(fmt::format("--skin needs a number in [0, 1], got '{}'", skin));
   }
+  a.list_reuse = unmarked(a.list_reuse);
+  if (app.count("--list-reuse") > 0 && a.list_reuse != "relative" && a.list_reuse != "verlet")
+    throw std::invalid_argument(
+        fmt::format("--list-reuse needs 'relative' or 'verlet', got '{}'", a.list_reuse));
   if (!every_wall.empty()) {
     char* end = nullptr;
     a.checkpoint_every_wall = std::strtod(every_wall.c_str(), &end);
@@ -254,6 +266,7 @@ int main(int argc, char** argv) {
         options.overwrite = args.overwrite;
         options.max_memory_per_rank = args.max_memory_gb * 1e9;
         if (args.skin >= 0.0) options.skin = args.skin;
+        if (!args.list_reuse.empty()) options.relative_reuse = args.list_reuse == "relative";
         status = hybridsph::run_case(MPI_COMM_WORLD, c, options);
       }
     }

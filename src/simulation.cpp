@@ -7,6 +7,7 @@
 #include "hybridsph/io/fields.hpp"
 #include "hybridsph/io/run_attributes.hpp"
 #include "hybridsph/kernel.hpp"
+#include "hybridsph/list_reuse.hpp"
 #include "hybridsph/neighbours.hpp"
 #include "hybridsph/output.hpp"
 #include "hybridsph/report.hpp"
@@ -349,6 +350,8 @@ class Simulation {
           {},
           resolved_.n_fluid};
       ctx.counters.max["neighbour_rebuild"] = rebuilt_ ? 1.0 : 0.0;  // total: rebuilds
+      // total: the steps whose lists the relative criterion kept (RelativeListReuse)
+      ctx.counters.max["lists_kept_relative"] = kept_relative_ ? 1.0 : 0.0;
       if (!last) check_fixed_step(maxima, st.step, st.time, ctx.counters);
       publish_balance(ctx.counters);
       // gas: Phase::prepare once, on the first step's halo and neighbours (initial u).
@@ -633,6 +636,7 @@ class Simulation {
     state["last"] = to_json(st.last);
     state["rebalances"] = rebalances_;
     state["skin"] = exact(skin_);
+    state["list_reuse"] = relative_reuse_ ? "relative" : "verlet";
     state["removed"] = st.removed;
     state["removed_budget"] = to_json(st.removed_budget);
     state["rebuild_due"] = st.rebuild_due;
@@ -747,6 +751,8 @@ class Simulation {
       rebalances_ = static_cast<int>(json_int(state.at("rebalances")));
       // The lists' reuse schedule depends on the skin: the interrupted run's, not --skin.
       skin_ = exact(state.at("skin"));
+      // Checkpoints from before the relative criterion (2026-12-22): the Verlet criterion alone.
+      relative_reuse_ = state.value("list_reuse", std::string("verlet")) == "relative";
       if (state.contains("removed")) {  // checkpoints from before the removal: absent
         st.removed = json_int(state.at("removed"));
         st.removed_budget = diagnostics_of(state.at("removed_budget"));
@@ -1090,15 +1096,23 @@ class Simulation {
   // --- Neighbour search with Verlet lists (issue 8) ----------------------------------------
   // Ghosts, candidate lists and the particles' storage order stay fixed between rebuilds; a
   // rebuild (migration, balance, sort, halo build, candidate search) happens on the step where
-  // some particle on some rank has moved more than half the skin since the last one: the same
-  // step on every rank (a MAX reduction), as bitwise rank independence needs. In between,
-  // only the ghosts' fields are refreshed. Every step selects the pairs inside the support.
+  // some particle on some rank has moved more than half the skin since the last one (a MAX
+  // reduction) and, unless --list-reuse verlet, the relative criterion (RelativeListReuse)
+  // cannot keep the lists either: the same step on every rank, as bitwise rank independence
+  // needs. In between, only the ghosts' fields are refreshed. Every step selects the pairs
+  // inside the support.
 
   /// Whether the lists built at the last rebuild still hold every pair within the support,
   /// given the largest displacement since that build over all ranks (StepMaxima::moved).
-  bool lists_valid(std::int64_t step, double moved) const {
+  /// Failing that, the relative criterion (RelativeListReuse, unless --list-reuse verlet):
+  /// collective, the same answer on every rank, at the steps where the Verlet criterion fails.
+  bool lists_valid(std::int64_t step, double moved) {
+    kept_relative_ = false;
     if (step == 0 || skin_ <= 0.0 || state_.rebuild_due) return false;
-    return 2.0 * moved <= skin_;
+    if (2.0 * moved <= skin_) return true;
+    if (!reuse_) return false;
+    kept_relative_ = reuse_->holds(comm_, particles_, neighbours_.build_positions(), skin_);
+    return kept_relative_;
   }
 
   /// What a step needs to know from every rank before it starts, in one MAX reduction: the
@@ -1165,10 +1179,11 @@ class Simulation {
         halo_->refresh(particles_, ghost_fields_ | FieldSet{Field::Position, Field::Velocity});
       });
       restart_step_ = -1;
-      // The interrupted run rebuilt here if some particle had moved more than half the skin
-      // since that build: then so does this one (the candidates' order follows the cells at
-      // the build, so keeping the old lists would change the order of the sums). step_maxima()
-      // could not measure that displacement before the lists existed: measured here, once.
+      // The interrupted run rebuilt here if its lists could not be kept (lists_valid(): the
+      // Verlet criterion, then the relative one): then so does this one (the candidates' order
+      // follows the cells at the build, so keeping the old lists would change the order of the
+      // sums). step_maxima() could not measure that displacement before the lists existed: measured
+      // here, once.
       moved = neighbours_.displacement(particles_);
       MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, comm_);
       if (lists_valid(step, moved)) {
@@ -1181,7 +1196,8 @@ class Simulation {
         return;
       }
     }
-    rebuilt_ = !lists_valid(step, moved);
+    // The relative criterion's test counts as neighbour search ("neighbours").
+    timers_.time(t_neigh, [&] { rebuilt_ = !lists_valid(step, moved); });
     if (rebuilt_) {
       // The last step's lists are read no more (rebalance() reads the pair counts only): they
       // leave room for the migration's and the sort's copies instead of adding to the peak.
@@ -1356,9 +1372,10 @@ class Simulation {
   /// After a list build, at the build's positions: the counts publish_balance() reports and
   /// which local fluid particles may have a boundary particle among their pairs until the
   /// next build (near_wall_, for wall_gap()): those with one in the 3^D cells around their
-  /// cell. A pair within the support now lay within support + skin / 2 at the build (each
-  /// partner moved at most skin / 2, walls not at all), inside the cell edge (>= support +
-  /// skin): the wall then sat in a neighbouring cell. O(particles), on rebuilds only.
+  /// cell. A pair within the support now lay within support + skin at the build (by either
+  /// criterion the partners moved apart by at most the skin; walls do not move), inside the
+  /// cell edge (>= support + skin): the wall then sat in a neighbouring cell. O(particles), on
+  /// rebuilds only.
   void after_build() {
     const std::size_t n = particles_.size(), nlocal = particles_.n_local;
     local_fluid_ = 0;
@@ -1411,6 +1428,7 @@ class Simulation {
 
   void set_up_domain() {
     skin_ = options_.skin * resolved_.support;
+    relative_reuse_ = options_.relative_reuse;
     list_needs();
     set_up_grid();
     // First pass: a round-robin share of the seeds gives the decomposition its work counts.
@@ -1542,6 +1560,13 @@ class Simulation {
     Vec<D> reach;
     for (int k = 0; k < D; ++k) reach[k] = watch_margin_[k] + grid_.length(k);
     grid_.set_reach(reach);
+    reuse_.reset();
+    if (relative_reuse_ && skin_ > 0) {
+      std::array<int, D> margin;
+      for (int k = 0; k < D; ++k)
+        margin[k] = static_cast<int>(std::ceil(watch_margin_[k] / grid_.edge(k))) + 1;
+      reuse_ = std::make_unique<RelativeListReuse<D>>(grid_, margin);
+    }
   }
 
   /// Re-partitions (slabs re-cut at the current quantiles of the work, or METIS on the current
@@ -1801,6 +1826,11 @@ class Simulation {
   double list_bytes_ = 0.0, particle_bytes_ = 0.0;  ///< peaks (track_memory())
   // Neighbour search (issue 8).
   double skin_ = 0.0;  ///< Verlet skin [m]
+  /// Lists kept by the relative criterion too (RunOptions::relative_reuse, or the
+  /// checkpoint's), its state, and whether it kept this step's lists.
+  bool relative_reuse_ = true;
+  std::unique_ptr<RelativeListReuse<D>> reuse_;
+  bool kept_relative_ = false;
   WallLists wall_lists_ = WallLists::None;
   bool cache_w_ = false, cache_g_ = false, sum_density_ = false;
   bool rebuilt_ = false;

@@ -4,15 +4,17 @@
 // Two levels:
 //  * candidates (build()): for every local particle that gets a list, all particles (local or
 //    ghost) closer than `radius` = support + skin at the positions of the build. Built only
-//    when some particle has moved more than half the skin since (the stepper decides, the same
-//    step on every rank);
+//    when some particle has moved more than half the skin since and the relative criterion
+//    (hybridsph/list_reuse.hpp) cannot keep them either (the stepper decides, the same step on
+//    every rank);
 //  * pairs (select()): every step, the candidates closer than the support at the current
 //    positions, in the candidates' order, with W and dW/dr / r cached per pair when a phase
 //    reuses them. offset/index/w/g/for_each describe these pairs. When the only reader of W
 //    is the summation density, select() sums it instead, straight into the caller's array
 //    (the particles' rho): no W per pair, and no copy of the density kept by the list.
 // A pair that is within the support now was within support + skin at the build (each partner
-// moved at most skin / 2), so the pairs are exactly those a fresh search would find.
+// moved at most skin / 2, or the two moved apart by at most the skin), so the pairs are exactly
+// those a fresh search would find.
 //
 // Determinism: each particle's candidates are listed in an order that depends only on
 // positions and global ids — stencil cells in a fixed order, and within a cell by global

@@ -27,6 +27,10 @@ struct RunOptions {
   /// (1 + skin) H are listed and reused until some particle has moved more than skin H / 2
   /// (0: rebuilt every step). 0.2 measured fastest on the 3D dam break (docs/benchmarks.md).
   double skin = 0.2;
+  /// Also keep the lists while every two neighbouring cells' particles have moved apart by at
+  /// most the skin (RelativeListReuse, hybridsph/list_reuse.hpp), though some particle has
+  /// moved more than half of it: --list-reuse relative (true) or verlet (false).
+  bool relative_reuse = true;
   /// Checkpoint and restart (hybridsph/io/checkpoint.hpp). `restart`: the checkpoint to
   /// continue from (the case must be restart_case() of it, output_dir its folder); empty: a
   /// new run. `checkpoint_every_wall`: seconds of wall time between checkpoints (0: none).

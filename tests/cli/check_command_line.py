@@ -40,6 +40,7 @@ def main():
         failures.append(f"--help: status {status}, stdout {usage!r}, stderr {err!r}")
     for option in ("--output DIR", "--set key=value", "--validate", "--overwrite",
                    "--max-memory GB", "--checkpoint-every-wall SECONDS\n", "--restart FILE",
+                   "--list-reuse relative|verlet\n",
                    "--quiet", "--version", "--help"):
         if f"\n  {option}" + ("" if option.endswith("\n") else " ") not in usage:
             failures.append(f"--help does not describe {option}")
@@ -82,6 +83,8 @@ def main():
         ([good, "--checkpoint-every-wall", "0"],
          "--checkpoint-every-wall '0': expected a number of seconds > 0"),
         ([good, "--checkpoint-every-wall"], "--checkpoint-every-wall needs a value"),
+        ([good, "--list-reuse"], "--list-reuse needs a value"),
+        ([good, "--list-reuse", "fast"], "--list-reuse needs 'relative' or 'verlet', got 'fast'"),
         (["--restart"], "--restart needs a value"),
         (["--restart", "x.h5", good], "--restart takes the case from the checkpoint: no case file"),
         (["--restart", "x.h5", "--set", "time.end=1"],
@@ -99,6 +102,7 @@ def main():
     for argv in ([good, "--validate"], ["--validate", good, "--quiet"],
                  [good, "--validate", "--output=x", "--set=time.end=0.5"],
                  [good, "--validate", "-o", "x", "--set", "time.end=0.5", "--set", "time.cfl=0.2"],
+                 [good, "--validate", "--list-reuse", "verlet", "--list-reuse=relative"],
                  ["--set", "time.end=0.5", good, "--validate", "--output", "x", "--output", "y"]):
         status, out, err = run(*argv)
         if status != 0 or err or "): valid\n" not in out:

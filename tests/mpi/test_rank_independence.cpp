@@ -28,8 +28,11 @@ using testing::shared_temp_dir;
 /// `repartitions`: whether the eager METIS run must have re-partitioned (the balance is checked
 /// at the first neighbour-list rebuild from step 100 on; a run whose Verlet lists never need a
 /// rebuild after step 0 never checks).
+/// `relative`: whether the lists must have been kept by the relative criterion at some step
+/// (RelativeListReuse, summary.json counters.lists_kept_relative), so that its exchange of
+/// cell boxes between ranks is part of the comparison.
 void expect_same_positions(const std::string& yaml, const std::string& tag,
-                           bool repartitions = true) {
+                           bool repartitions = true, bool relative = false) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const auto dir = shared_temp_dir(tag);
@@ -50,6 +53,13 @@ void expect_same_positions(const std::string& yaml, const std::string& tag,
   if (rank == 0 && nranks > 1 && repartitions) {
     const std::string summary = read_text(dir / "metis_eager" / "summary.json");
     EXPECT_NE(summary.find("re-cut"), std::string::npos) << "METIS never re-partitioned";
+  }
+  if (rank == 0 && relative) {
+    for (const auto& kind : kinds) {
+      const std::string summary = read_text(dir / kind / "summary.json");
+      EXPECT_GT(json_number(summary, "lists_kept_relative", "total"), 0.0)
+          << kind << ": the relative criterion never kept the lists";
+    }
   }
   if (rank == 0) {
     const Case c = parse_case_text(yaml, tag + ".yaml");
@@ -97,7 +107,7 @@ time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 )",
-                        "dam");
+                        "dam", true, true);
 }
 
 // The hybrid method, the paper's reading: pair potential, clamp (Jacobi corrections of positions
@@ -137,7 +147,7 @@ time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 )",
-                        "pcisph_dam");
+                        "pcisph_dam", true, true);
 }
 
 // DFSPH: both solvers iterate to global error targets (exact integer reductions), with warm
@@ -156,7 +166,7 @@ time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 )",
-                        "dfsph_dam");
+                        "dfsph_dam", true, true);
 }
 
 // The hybrid method, the eos reading: EOS on the displacement density, core and cohesion pair
@@ -175,7 +185,7 @@ time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
 )",
-                        "hybrid_eos_dam");
+                        "hybrid_eos_dam", true, true);
 }
 
 // The hybrid method, the projection reading: Jacobi density projection (a global
@@ -194,7 +204,7 @@ time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density, pressure]}
 effects: {gravity: [0, -9.81], viscosity: {model: damped, alpha: 0.05}}
 )",
-                        "hybrid_projection_dam");
+                        "hybrid_projection_dam", true, true);
 }
 
 // The tank is 1.0 m long so that its cells (support + Verlet skin, 0.106 m) give the slabs one
@@ -213,7 +223,7 @@ time: {end: 10, cfl: 0.25, max_steps: 200}
 output: {interval: 100, fields: [velocity, density]}
 effects: {gravity: [0, 0, -9.81], viscosity: {model: artificial, alpha: 0.05}}
 )",
-                        "dam3d");
+                        "dam3d", true, true);
 }
 
 // 1D gas (Sod-like states, equal masses), the energy equation and conductivity across ranks.

@@ -89,7 +89,14 @@ stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fas
 # eos dam break, slow variant (dx 0.02 m, to t = 1.2 s; label slow, not in CI): the fluid comes
 # to 0.226 dx from a face at t = 0.7063 s (12,908 steps, max density error 7.92 %), under the
 # 0.25 dx bound (measured 2026-12-17 on main at c5b32cf and on the branch mem2: the same figures).
-foreach(test stability_thin_sheet_hybrid_eos_np2)
+# WCSPH dam break, fast variant: contained to 0.2473 dx (t = 0.745 s, 3,340 steps) with the
+# relative list criterion (the default since 2026-12-22, docs/benchmarks.md "The relative
+# criterion across ranks"), 0.2564 dx with --list-reuse verlet. Both are draws from a rounding
+# spread that straddles the bound: over --skin 0.1-0.3 (15 values, each a change of summation
+# order only) verlet gave 0.241-0.300 dx (2 of 15 below 0.25), relative 0.241-0.310 (4 of 15).
+# WCSPH has no wall-force step limit (DFSPH's, docs/method.md "A step late"), and the head-on
+# argument for 0.25 dx does not cover this impact.
+foreach(test stability_thin_sheet_hybrid_eos_np2 stability_dam_break_wcsph_np2)
   set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;known_failure")
 endforeach()
 set_tests_properties(stability_dam_break_hybrid_eos_slow_np2

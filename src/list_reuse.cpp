@@ -1,0 +1,283 @@
+#include "hybridsph/list_reuse.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hybridsph {
+
+namespace {
+
+constexpr int kTag = 7307;  ///< the boxes' exchange (complete before holds() returns)
+/// Displacements are counted in units of skin / kUnits; a box reaches at most kReach units
+/// from 0 (8 skins: farther, the answer is "rebuild").
+constexpr double kUnits = 4096.0, kReach = 32000.0;
+constexpr std::int16_t kEmptyLo = std::numeric_limits<std::int16_t>::max();
+constexpr std::int16_t kEmptyHi = std::numeric_limits<std::int16_t>::min();
+
+}  // namespace
+
+template <int D>
+bool RelativeListReuse<D>::Cells::empty() const {
+  for (int k = 0; k < D; ++k)
+    if (lo[k] > hi[k]) return true;
+  return false;
+}
+
+template <int D>
+std::int64_t RelativeListReuse<D>::Cells::size() const {
+  if (empty()) return 0;
+  std::int64_t n = 1;
+  for (int k = 0; k < D; ++k) n *= hi[k] - lo[k] + 1;
+  return n;
+}
+
+template <int D>
+typename RelativeListReuse<D>::Cells RelativeListReuse<D>::Cells::grown(int by) const {
+  Cells g = *this;
+  for (int k = 0; k < D; ++k) {
+    g.lo[k] -= by;
+    g.hi[k] += by;
+  }
+  return g;
+}
+
+template <int D>
+typename RelativeListReuse<D>::Cells RelativeListReuse<D>::Cells::meet(const Cells& o) const {
+  Cells m;
+  for (int k = 0; k < D; ++k) {
+    m.lo[k] = std::max(lo[k], o.lo[k]);
+    m.hi[k] = std::min(hi[k], o.hi[k]);
+  }
+  return m;
+}
+
+template <int D>
+template <class F>
+void RelativeListReuse<D>::for_each_cell(const Cells& part, const Cells& region, F&& f) {
+  if (part.empty()) return;
+  std::array<std::int64_t, D> stride;
+  std::int64_t s = 1;
+  for (int k = 0; k < D; ++k) {
+    stride[k] = s;
+    s *= region.hi[k] - region.lo[k] + 1;
+  }
+  std::array<int, D> c = part.lo;
+  while (true) {
+    c[0] = part.lo[0];
+    std::int64_t at = 0;
+    for (int k = 0; k < D; ++k) at += (c[k] - region.lo[k]) * stride[k];
+    for (; c[0] <= part.hi[0]; ++c[0], ++at) f(c, at);
+    int k = 1;
+    for (; k < D; ++k) {
+      if (++c[k] <= part.hi[k]) break;
+      c[k] = part.lo[k];
+    }
+    if (k == D) return;
+  }
+}
+
+template <int D>
+void RelativeListReuse<D>::release() {
+  std::vector<std::int16_t>().swap(boxes_);
+  std::vector<std::int16_t>().swap(send_);
+  std::vector<std::int16_t>().swap(receive_);
+}
+
+template <int D>
+bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
+                                 const std::vector<Vec<D>>& x_build, double skin) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const std::size_t n = p.n_local;
+  // Each local particle's cell (floor of the scaled offset, in double: a non-finite or far
+  // position fails the range test before any conversion to int).
+  bool ok = true;
+  for (int k = 0; k < D; ++k) ok = ok && !grid_.periodic(k);
+  const auto cell_of = [&](const Vec<D>& x, std::array<int, D>& c) {
+    for (int k = 0; k < D; ++k) {
+      const double f = std::floor((x[k] - grid_.lo()[k]) / grid_.edge(k));
+      if (!(f >= -margin_[k] && f <= grid_.n(k) - 1.0 + margin_[k])) return false;
+      c[k] = static_cast<int>(f);
+    }
+    return true;
+  };
+  Cells own;
+  own.lo.fill(std::numeric_limits<int>::max());
+  own.hi.fill(std::numeric_limits<int>::min());
+  // Each displacement component in units (fluid only: walls do not move, theirs is 0),
+  // widened by one unit each way, so that the rounding of the scaling cannot narrow a box.
+  const double per_unit = kUnits / skin;
+  const auto units = [&](double d, int& lo, int& hi) {
+    const double u = d * per_unit;
+    if (!(std::abs(u) <= kReach)) return false;
+    lo = static_cast<int>(std::floor(u)) - 1;
+    hi = static_cast<int>(std::ceil(u)) + 1;
+    return true;
+  };
+  std::array<int, D> c{};
+  int ulo = 0, uhi = 0;
+  for (std::size_t i = 0, f = 0; ok && i < n; ++i) {
+    if (!cell_of(p.x[i], c)) {
+      ok = false;
+      break;
+    }
+    if (p.kind[i] == Kind::Fluid) {
+      for (int k = 0; k < D; ++k) ok = ok && units(p.x[i][k] - x_build[f][k], ulo, uhi);
+      ++f;
+    }
+    for (int k = 0; k < D; ++k) {
+      own.lo[k] = std::min(own.lo[k], c[k]);
+      own.hi[k] = std::max(own.hi[k], c[k]);
+    }
+  }
+  // Every rank's cell box and verdict so far: one small gather, and a failure anywhere
+  // answers "rebuild" on every rank without further communication.
+  std::array<int, 2 * D + 1> me;
+  for (int k = 0; k < D; ++k) {
+    me[k] = own.lo[k];
+    me[D + k] = own.hi[k];
+  }
+  me[2 * D] = ok ? 1 : 0;
+  std::vector<int> all(static_cast<std::size_t>(size) * (2 * D + 1));
+  MPI_Allgather(me.data(), 2 * D + 1, MPI_INT, all.data(), 2 * D + 1, MPI_INT, comm);
+  std::vector<Cells> boxes(static_cast<std::size_t>(size));
+  for (int q = 0; q < size; ++q) {
+    const int* b = &all[static_cast<std::size_t>(q) * (2 * D + 1)];
+    if (b[2 * D] == 0) {
+      release();
+      return false;
+    }
+    for (int k = 0; k < D; ++k) {
+      boxes[q].lo[k] = b[k];
+      boxes[q].hi[k] = b[D + k];
+    }
+  }
+
+  // This rank's displacement boxes, over its cells and the layer around them.
+  box_ = own.grown(1);
+  const std::size_t cells = static_cast<std::size_t>(box_.size());
+  boxes_.assign(2 * D * cells, kEmptyLo);
+  for (std::size_t k = 0; k < cells; ++k)
+    std::fill_n(boxes_.begin() + static_cast<std::ptrdiff_t>((2 * k + 1) * D), D, kEmptyHi);
+  std::array<std::int64_t, D> stride;
+  {
+    std::int64_t s = 1;
+    for (int k = 0; k < D; ++k) {
+      stride[k] = s;
+      s *= box_.hi[k] - box_.lo[k] + 1;
+    }
+  }
+  const auto index = [&](const std::array<int, D>& cell) {
+    std::int64_t at = 0;
+    for (int k = 0; k < D; ++k) at += (cell[k] - box_.lo[k]) * stride[k];
+    return static_cast<std::size_t>(at);
+  };
+  for (std::size_t i = 0, f = 0; i < n; ++i) {
+    cell_of(p.x[i], c);
+    std::int16_t* b = &boxes_[2 * D * index(c)];
+    for (int k = 0; k < D; ++k) {
+      if (p.kind[i] == Kind::Fluid) {
+        units(p.x[i][k] - x_build[f][k], ulo, uhi);
+      } else {
+        ulo = uhi = 0;  // walls do not move
+      }
+      b[k] = static_cast<std::int16_t>(std::min<int>(b[k], ulo));
+      b[D + k] = static_cast<std::int16_t>(std::max<int>(b[D + k], uhi));
+    }
+    if (p.kind[i] == Kind::Fluid) ++f;
+  }
+
+  // Exchange with every rank whose cells lie within one cell of this rank's: each sends the
+  // other the boxes of its own cells in the other's grown box (the relation is symmetric).
+  std::vector<int> partners;
+  std::vector<std::size_t> send_at{0}, receive_at{0};
+  for (int q = 0; q < size; ++q) {
+    if (q == rank || own.empty() || boxes[q].empty()) continue;
+    const Cells out = own.meet(boxes[q].grown(1)), in = boxes[q].meet(box_);
+    if (out.empty()) continue;
+    partners.push_back(q);
+    send_at.push_back(send_at.back() + 2 * D * static_cast<std::size_t>(out.size()));
+    receive_at.push_back(receive_at.back() + 2 * D * static_cast<std::size_t>(in.size()));
+  }
+  send_.resize(send_at.back());
+  receive_.resize(receive_at.back());
+  std::vector<MPI_Request> requests;
+  requests.reserve(2 * partners.size());
+  for (std::size_t m = 0; m < partners.size(); ++m) {
+    const int q = partners[m];
+    std::int16_t* out = send_.data() + send_at[m];
+    for_each_cell(own.meet(boxes[q].grown(1)), box_,
+                  [&](const std::array<int, D>&, std::int64_t at) {
+                    out = std::copy_n(&boxes_[2 * D * static_cast<std::size_t>(at)], 2 * D, out);
+                  });
+    requests.emplace_back();
+    MPI_Irecv(receive_.data() + receive_at[m], static_cast<int>(receive_at[m + 1] - receive_at[m]),
+              MPI_INT16_T, q, kTag, comm, &requests.back());
+    requests.emplace_back();
+    MPI_Isend(send_.data() + send_at[m], static_cast<int>(send_at[m + 1] - send_at[m]), MPI_INT16_T,
+              q, kTag, comm, &requests.back());
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  for (std::size_t m = 0; m < partners.size(); ++m) {
+    const std::int16_t* in = receive_.data() + receive_at[m];
+    for_each_cell(boxes[partners[m]].meet(box_), box_,
+                  [&](const std::array<int, D>&, std::int64_t at) {
+                    std::int16_t* b = &boxes_[2 * D * static_cast<std::size_t>(at)];
+                    for (int k = 0; k < D; ++k) {
+                      b[k] = std::min(b[k], in[k]);
+                      b[D + k] = std::max(b[D + k], in[D + k]);
+                    }
+                    in += 2 * D;
+                  });
+  }
+
+  // The test: every nonempty cell of this rank's box against itself and the forward half of
+  // the cells around it (the other half tests it from their side; a cell that holds only
+  // another rank's particles is tested twice, with the same boxes). In units, exactly.
+  constexpr int kStencil = D == 1 ? 3 : D == 2 ? 9 : 27;
+  std::vector<std::int64_t> forward;
+  for (int s = 0; s < kStencil; ++s) {
+    std::array<int, D> o;
+    int rest = s;
+    for (int k = 0; k < D; ++k) {
+      o[k] = rest % 3 - 1;
+      rest /= 3;
+    }
+    int first = 0;  // the last nonzero offset, from the highest axis down
+    for (int k = D - 1; k >= 0 && first == 0; --k) first = o[k];
+    if (first < 0) continue;
+    std::int64_t off = 0;
+    for (int k = 0; k < D; ++k) off += o[k] * stride[k];
+    forward.push_back(off);
+  }
+  constexpr std::int64_t kLimit = static_cast<std::int64_t>(kUnits * kUnits);  // skin^2
+  for_each_cell(own, box_, [&](const std::array<int, D>&, std::int64_t at) {
+    const std::int16_t* a = &boxes_[2 * D * static_cast<std::size_t>(at)];
+    if (!ok || a[0] > a[D]) return;  // empty
+    for (const std::int64_t off : forward) {
+      const std::int16_t* b = &boxes_[2 * D * static_cast<std::size_t>(at + off)];
+      if (b[0] > b[D]) continue;
+      std::int64_t d2 = 0;
+      for (int k = 0; k < D; ++k) {
+        const std::int64_t e = std::max(a[D + k] - b[k], b[D + k] - a[k]);
+        d2 += e * e;
+      }
+      if (d2 > kLimit) {
+        ok = false;
+        return;
+      }
+    }
+  });
+  int verdict = ok ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &verdict, 1, MPI_INT, MPI_MIN, comm);
+  release();
+  return verdict == 1;
+}
+
+template class RelativeListReuse<1>;
+template class RelativeListReuse<2>;
+template class RelativeListReuse<3>;
+
+}  // namespace hybridsph
