@@ -85,29 +85,68 @@ void RelativeListReuse<D>::release() {
 }
 
 template <int D>
+bool RelativeListReuse<D>::cell_of(const Vec<D>& x, std::array<int, D>& c) const {
+  // The floor of the scaled offset in double: a non-finite or far position fails the range
+  // test before any conversion to int.
+  for (int k = 0; k < D; ++k) {
+    const double f = std::floor((x[k] - grid_.lo()[k]) / grid_.edge(k));
+    if (!(f >= -margin_[k] && f <= grid_.n(k) - 1.0 + margin_[k])) return false;
+    c[k] = static_cast<int>(f);
+  }
+  return true;
+}
+
+template <int D>
+std::int64_t RelativeListReuse<D>::wall_bit(const std::array<int, D>& c) const {
+  std::int64_t at = 0, stride = 1;
+  for (int k = 0; k < D; ++k) {
+    const int width = grid_.n(k) + 2 * margin_[k];
+    const int ck = c[k] + margin_[k];
+    if (ck < 0 || ck >= width) return -1;
+    at += ck * stride;
+    stride *= width;
+  }
+  return at;
+}
+
+template <int D>
+void RelativeListReuse<D>::map_walls(MPI_Comm comm, const Particles<D>& p) {
+  std::int64_t bits = 1;
+  for (int k = 0; k < D; ++k) bits *= grid_.n(k) + 2 * margin_[k];
+  walls_.assign(static_cast<std::size_t>((bits + 63) / 64), 0);
+  int outside = 0;
+  std::array<int, D> c{};
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    if (p.kind[i] == Kind::Fluid) continue;
+    if (!cell_of(p.x[i], c)) {
+      outside = 1;
+      continue;
+    }
+    const auto at = static_cast<std::uint64_t>(wall_bit(c));
+    walls_[at / 64] |= std::uint64_t{1} << (at % 64);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, walls_.data(), static_cast<int>(walls_.size()), MPI_UINT64_T, MPI_BOR,
+                comm);
+  MPI_Allreduce(MPI_IN_PLACE, &outside, 1, MPI_INT, MPI_MAX, comm);
+  walls_outside_ = outside != 0;
+  walls_mapped_ = true;
+}
+
+template <int D>
 bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
                                  const std::vector<Vec<D>>& x_build, double skin) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
+  if (!walls_mapped_) map_walls(comm, p);  // collective: the first test is on every rank
   const std::size_t n = p.n_local;
-  // Each local particle's cell (floor of the scaled offset, in double: a non-finite or far
-  // position fails the range test before any conversion to int).
-  bool ok = true;
+  bool ok = !walls_outside_;
   for (int k = 0; k < D; ++k) ok = ok && !grid_.periodic(k);
-  const auto cell_of = [&](const Vec<D>& x, std::array<int, D>& c) {
-    for (int k = 0; k < D; ++k) {
-      const double f = std::floor((x[k] - grid_.lo()[k]) / grid_.edge(k));
-      if (!(f >= -margin_[k] && f <= grid_.n(k) - 1.0 + margin_[k])) return false;
-      c[k] = static_cast<int>(f);
-    }
-    return true;
-  };
-  Cells own;
+  Cells own;  // the cells of this rank's fluid
   own.lo.fill(std::numeric_limits<int>::max());
   own.hi.fill(std::numeric_limits<int>::min());
-  // Each displacement component in units (fluid only: walls do not move, theirs is 0),
-  // widened by one unit each way, so that the rounding of the scaling cannot narrow a box.
+  // Each displacement component in units, widened by one unit each way, so that the rounding
+  // of the scaling cannot narrow a box.
   const double per_unit = kUnits / skin;
   const auto units = [&](double d, int& lo, int& hi) {
     const double u = d * per_unit;
@@ -119,20 +158,19 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
   std::array<int, D> c{};
   int ulo = 0, uhi = 0;
   for (std::size_t i = 0, f = 0; ok && i < n; ++i) {
+    if (p.kind[i] != Kind::Fluid) continue;
     if (!cell_of(p.x[i], c)) {
       ok = false;
       break;
     }
-    if (p.kind[i] == Kind::Fluid) {
-      for (int k = 0; k < D; ++k) ok = ok && units(p.x[i][k] - x_build[f][k], ulo, uhi);
-      ++f;
-    }
+    for (int k = 0; k < D; ++k) ok = ok && units(p.x[i][k] - x_build[f][k], ulo, uhi);
+    ++f;
     for (int k = 0; k < D; ++k) {
       own.lo[k] = std::min(own.lo[k], c[k]);
       own.hi[k] = std::max(own.hi[k], c[k]);
     }
   }
-  // Every rank's cell box and verdict so far: one small gather, and a failure anywhere
+  // Every rank's fluid cell box and verdict so far: one small gather, and a failure anywhere
   // answers "rebuild" on every rank without further communication.
   std::array<int, 2 * D + 1> me;
   for (int k = 0; k < D; ++k) {
@@ -155,7 +193,7 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
     }
   }
 
-  // This rank's displacement boxes, over its cells and the layer around them.
+  // This rank's fluid displacement boxes, over its fluid's cells and the layer around them.
   box_ = own.grown(1);
   const std::size_t cells = static_cast<std::size_t>(box_.size());
   boxes_.assign(2 * D * cells, kEmptyLo);
@@ -175,22 +213,19 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
     return static_cast<std::size_t>(at);
   };
   for (std::size_t i = 0, f = 0; i < n; ++i) {
+    if (p.kind[i] != Kind::Fluid) continue;
     cell_of(p.x[i], c);
     std::int16_t* b = &boxes_[2 * D * index(c)];
     for (int k = 0; k < D; ++k) {
-      if (p.kind[i] == Kind::Fluid) {
-        units(p.x[i][k] - x_build[f][k], ulo, uhi);
-      } else {
-        ulo = uhi = 0;  // walls do not move
-      }
+      units(p.x[i][k] - x_build[f][k], ulo, uhi);
       b[k] = static_cast<std::int16_t>(std::min<int>(b[k], ulo));
       b[D + k] = static_cast<std::int16_t>(std::max<int>(b[D + k], uhi));
     }
-    if (p.kind[i] == Kind::Fluid) ++f;
+    ++f;
   }
 
-  // Exchange with every rank whose cells lie within one cell of this rank's: each sends the
-  // other the boxes of its own cells in the other's grown box (the relation is symmetric).
+  // Exchange with every rank whose fluid cells lie within one cell of this rank's: each sends
+  // the other the boxes of its own cells in the other's grown box (the relation is symmetric).
   std::vector<int> partners;
   std::vector<std::size_t> send_at{0}, receive_at{0};
   for (int q = 0; q < size; ++q) {
@@ -233,32 +268,47 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
                   });
   }
 
-  // The test: every nonempty cell of this rank's box against itself and the forward half of
-  // the cells around it (the other half tests it from their side; a cell that holds only
-  // another rank's particles is tested twice, with the same boxes). In units, exactly.
+  // The test: every cell of this rank's fluid box that holds fluid (of any rank) against
+  // itself and the 3^D - 1 cells around it, each cell's box with [-1, 1] units added where it
+  // holds a wall (walls do not move). So every pair of cells with fluid in one of them is
+  // tested (a pair of fluid cells twice, with the same boxes); walls among themselves need no
+  // test. In units, exactly.
   constexpr int kStencil = D == 1 ? 3 : D == 2 ? 9 : 27;
-  std::vector<std::int64_t> forward;
+  std::array<std::array<int, D>, kStencil> around;
   for (int s = 0; s < kStencil; ++s) {
-    std::array<int, D> o;
     int rest = s;
     for (int k = 0; k < D; ++k) {
-      o[k] = rest % 3 - 1;
+      around[s][k] = rest % 3 - 1;
       rest /= 3;
     }
-    int first = 0;  // the last nonzero offset, from the highest axis down
-    for (int k = D - 1; k >= 0 && first == 0; --k) first = o[k];
-    if (first < 0) continue;
-    std::int64_t off = 0;
-    for (int k = 0; k < D; ++k) off += o[k] * stride[k];
-    forward.push_back(off);
   }
+  const auto effective = [&](const std::array<int, D>& cell, std::size_t at,
+                             std::array<int, 2 * D>& e) {
+    const std::int16_t* b = &boxes_[2 * D * at];
+    for (int k = 0; k < 2 * D; ++k) e[k] = b[k];
+    const std::int64_t bit = wall_bit(cell);
+    if (bit >= 0 && (walls_[static_cast<std::size_t>(bit) / 64] >> (bit % 64) & 1u))
+      for (int k = 0; k < D; ++k) {
+        e[k] = std::min(e[k], -1);
+        e[D + k] = std::max(e[D + k], 1);
+      }
+    return e[0] <= e[D];  // nonempty
+  };
   constexpr std::int64_t kLimit = static_cast<std::int64_t>(kUnits * kUnits);  // skin^2
-  for_each_cell(own, box_, [&](const std::array<int, D>&, std::int64_t at) {
-    const std::int16_t* a = &boxes_[2 * D * static_cast<std::size_t>(at)];
-    if (!ok || a[0] > a[D]) return;  // empty
-    for (const std::int64_t off : forward) {
-      const std::int16_t* b = &boxes_[2 * D * static_cast<std::size_t>(at + off)];
-      if (b[0] > b[D]) continue;
+  for_each_cell(own, box_, [&](const std::array<int, D>& cell, std::int64_t at) {
+    if (!ok) return;
+    const std::int16_t* fluid = &boxes_[2 * D * static_cast<std::size_t>(at)];
+    if (fluid[0] > fluid[D]) return;  // no fluid here
+    std::array<int, 2 * D> a, b;
+    effective(cell, static_cast<std::size_t>(at), a);
+    for (const auto& o : around) {
+      std::array<int, D> other;
+      std::int64_t off = 0;
+      for (int k = 0; k < D; ++k) {
+        other[k] = cell[k] + o[k];
+        off += o[k] * stride[k];
+      }
+      if (!effective(other, static_cast<std::size_t>(at + off), b)) continue;
       std::int64_t d2 = 0;
       for (int k = 0; k < D; ++k) {
         const std::int64_t e = std::max(a[D + k] - b[k], b[D + k] - a[k]);

@@ -13,13 +13,15 @@
 // of neighbours is 0.15-0.55 of the Verlet bound: the lists live longer.
 //
 // Rank independence: the decision is a function of the global state only. Each rank takes the
-// boxes of its local particles (exact minima and maxima), exchanges with every rank whose cell
-// box lies within one cell of its own the boxes of the cells they share or touch, and so knows
-// the complete boxes of its cells and of the cells around them; it tests the pairs of cells
-// with at least one of its own particles (half the stencil), and one MIN reduction joins the
-// ranks' verdicts. A cell with particles of two ranks is tested by both, with the same merged
-// boxes. A particle more than a few cells outside the grid (the watchdog's margin), a
-// non-finite position, or a periodic axis (cells would wrap) answers "rebuild".
+// boxes of its local fluid (exact minima and maxima), exchanges with every rank whose fluid's
+// cell box lies within one cell of its own the boxes of the cells they share or touch, and so
+// knows the complete fluid boxes of its cells and of the cells around them. Walls do not move:
+// the cells that hold one (of any rank) are mapped once, one bit per cell, and a wall adds the
+// box {0} to its cell. Each rank tests every cell of its fluid's box that holds fluid against
+// the 3^D cells around it, and one MIN reduction joins the ranks' verdicts; a pair of cells is
+// tested by every rank that sees fluid in it, with the same merged boxes. A particle more than a
+// few cells outside the grid (the watchdog's margin), a non-finite position, or a periodic axis
+// (cells would wrap) answers "rebuild".
 #pragma once
 
 #include "hybridsph/grid.hpp"
@@ -60,19 +62,30 @@ class RelativeListReuse {
   template <class F>
   static void for_each_cell(const Cells& part, const Cells& region, F&& f);
 
-  /// The displacement boxes of the cells of box_, x fastest: 2 D int16 per cell, the minima
-  /// and the maxima of the displacement components in units of skin / 4096, each rounded
+  /// The fluid's displacement boxes in the cells of box_, x fastest: 2 D int16 per cell, the
+  /// minima and the maxima of the displacement components in units of skin / 4096, each rounded
   /// outwards and widened by one unit, so the test errs towards a rebuild (a displacement
   /// beyond 8 skins answers "rebuild"); kEmpty when the cell is empty. Integer minima and
   /// maxima merge exactly, so the merged boxes are the same for any decomposition. Released at
-  /// the end of every test: 12 B per cell of the grid around the rank's particles in 3D.
+  /// the end of every test: 12 B per cell of the grid around the rank's fluid in 3D.
   void release();
+
+  /// Whether x lies within margin_ cells of the grid, and its cell c.
+  bool cell_of(const Vec<D>& x, std::array<int, D>& c) const;
+  /// The cells holding a wall particle of any rank (walls do not move: mapped once, at the
+  /// first test, one bit per cell of the grid and its margin; an OR over the ranks), and
+  /// whether a wall lies outside that range (then every test answers "rebuild").
+  void map_walls(MPI_Comm comm, const Particles<D>& p);
+  /// Cell c's bit in walls_, or -1 outside the grid and its margin.
+  std::int64_t wall_bit(const std::array<int, D>& c) const;
 
   const CellGrid<D>& grid_;
   std::array<int, D> margin_;
-  Cells box_{};                      ///< the cells around this rank's particles (grown by 1)
-  std::vector<std::int16_t> boxes_;  ///< per cell of box_, merged over the ranks
+  Cells box_{};                               ///< the cells around this rank's fluid (grown by 1)
+  std::vector<std::int16_t> boxes_;           ///< per cell of box_, merged over the ranks
   std::vector<std::int16_t> send_, receive_;  ///< exchange buffers
+  std::vector<std::uint64_t> walls_;
+  bool walls_mapped_ = false, walls_outside_ = false;
 };
 
 }  // namespace hybridsph
