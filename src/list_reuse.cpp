@@ -269,8 +269,8 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
   }
 
   // The test: every cell of this rank's fluid box that holds fluid (of any rank) against
-  // itself and the 3^D - 1 cells around it, each cell's box with [-1, 1] units added where it
-  // holds a wall (walls do not move). So every pair of cells with fluid in one of them is
+  // itself and the 3^D - 1 cells around it, each cell's box with 0 added where it holds a wall
+  // (walls do not move). So every pair of cells with fluid in one of them is
   // tested (a pair of fluid cells twice, with the same boxes); walls among themselves need no
   // test. In units, exactly.
   constexpr int kStencil = D == 1 ? 3 : D == 2 ? 9 : 27;
@@ -288,9 +288,9 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
     for (int k = 0; k < 2 * D; ++k) e[k] = b[k];
     const std::int64_t bit = wall_bit(cell);
     if (bit >= 0 && (walls_[static_cast<std::size_t>(bit) / 64] >> (bit % 64) & 1u))
-      for (int k = 0; k < D; ++k) {
-        e[k] = std::min(e[k], -1);
-        e[D + k] = std::max(e[D + k], 1);
+      for (int k = 0; k < D; ++k) {  // exactly 0: no rounding to widen for
+        e[k] = std::min(e[k], 0);
+        e[D + k] = std::max(e[D + k], 0);
       }
     return e[0] <= e[D];  // nonempty
   };
