@@ -86,9 +86,13 @@ stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fas
 # limit taken where the step ends (2026-12-22, docs/method.md "A step late"), 2 ranks: thin sheet
 # +0.372 dx (energy 0.40 %), wall impact +0.387, slosh impact +0.362 (0.55 %), drop +0.363, dam
 # break +0.322 dx; slow variants all pass, the thin sheet's at +0.269 dx (energy 0.50 %).
-# eos dam break, slow variant (dx 0.02 m, to t = 1.2 s; label slow, not in CI): the fluid comes
-# to 0.226 dx from a face at t = 0.7063 s (12,908 steps, max density error 7.92 %), under the
-# 0.25 dx bound (measured 2026-12-17 on main at c5b32cf and on the branch mem2: the same figures).
+# eos dam break, slow variant (dx 0.02 m, to t = 1.2 s; label slow, not in CI): with the Verlet
+# criterion alone the fluid came to 0.226 dx from a face at t = 0.7063 s (12,908 steps, max
+# density error 7.92 %; 2026-12-17 at c5b32cf, and again 2026-12-22 with --list-reuse verlet),
+# under the 0.25 dx bound, and was a known failure. With the relative criterion (the default since
+# 2026-12-22): 0.2773 dx (12,865 steps), so it passes. Over --skin 0.18 / 0.2 / 0.22 (summation
+# order only): verlet 0.249 / 0.226 / 0.254 dx, relative 0.267 / 0.277 / 0.262 dx. As for the
+# WCSPH fast variant below, the rounding spread straddles the bound.
 # WCSPH dam break, fast variant: contained to 0.2473 dx (t = 0.745 s, 3,340 steps) with the
 # relative list criterion (the default since 2026-12-22, docs/benchmarks.md "The relative
 # criterion across ranks"), 0.2564 dx with --list-reuse verlet. Both are draws from a rounding
@@ -99,5 +103,3 @@ stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fas
 foreach(test stability_thin_sheet_hybrid_eos_np2 stability_dam_break_wcsph_np2)
   set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;known_failure")
 endforeach()
-set_tests_properties(stability_dam_break_hybrid_eos_slow_np2
-                     PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;slow;known_failure")
