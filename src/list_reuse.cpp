@@ -53,21 +53,33 @@ typename RelativeListReuse<D>::Cells RelativeListReuse<D>::Cells::meet(const Cel
 }
 
 template <int D>
-template <class F>
-void RelativeListReuse<D>::for_each_cell(const Cells& part, const Cells& region, F&& f) {
-  if (part.empty()) return;
+std::array<std::int64_t, D> RelativeListReuse<D>::Cells::strides() const {
   std::array<std::int64_t, D> stride;
   std::int64_t s = 1;
   for (int k = 0; k < D; ++k) {
     stride[k] = s;
-    s *= region.hi[k] - region.lo[k] + 1;
+    s *= hi[k] - lo[k] + 1;
   }
+  return stride;
+}
+
+template <int D>
+std::int64_t RelativeListReuse<D>::Cells::index(const std::array<int, D>& c,
+                                                const std::array<std::int64_t, D>& stride) const {
+  std::int64_t at = 0;
+  for (int k = 0; k < D; ++k) at += (c[k] - lo[k]) * stride[k];
+  return at;
+}
+
+template <int D>
+template <class F>
+void RelativeListReuse<D>::for_each_cell(const Cells& part, const Cells& region, F&& f) {
+  if (part.empty()) return;
+  const auto stride = region.strides();
   std::array<int, D> c = part.lo;
   while (true) {
     c[0] = part.lo[0];
-    std::int64_t at = 0;
-    for (int k = 0; k < D; ++k) at += (c[k] - region.lo[k]) * stride[k];
-    for (; c[0] <= part.hi[0]; ++c[0], ++at) f(c, at);
+    for (std::int64_t at = region.index(c, stride); c[0] <= part.hi[0]; ++c[0], ++at) f(c, at);
     int k = 1;
     for (; k < D; ++k) {
       if (++c[k] <= part.hi[k]) break;
@@ -194,28 +206,16 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
   }
 
   // This rank's fluid displacement boxes, over its fluid's cells and the layer around them.
-  box_ = own.grown(1);
-  const std::size_t cells = static_cast<std::size_t>(box_.size());
+  const Cells box = own.grown(1);
+  const std::size_t cells = static_cast<std::size_t>(box.size());
   boxes_.assign(2 * D * cells, kEmptyLo);
   for (std::size_t k = 0; k < cells; ++k)
     std::fill_n(boxes_.begin() + static_cast<std::ptrdiff_t>((2 * k + 1) * D), D, kEmptyHi);
-  std::array<std::int64_t, D> stride;
-  {
-    std::int64_t s = 1;
-    for (int k = 0; k < D; ++k) {
-      stride[k] = s;
-      s *= box_.hi[k] - box_.lo[k] + 1;
-    }
-  }
-  const auto index = [&](const std::array<int, D>& cell) {
-    std::int64_t at = 0;
-    for (int k = 0; k < D; ++k) at += (cell[k] - box_.lo[k]) * stride[k];
-    return static_cast<std::size_t>(at);
-  };
+  const auto stride = box.strides();
   for (std::size_t i = 0, f = 0; i < n; ++i) {
     if (p.kind[i] != Kind::Fluid) continue;
     cell_of(p.x[i], c);
-    std::int16_t* b = &boxes_[2 * D * index(c)];
+    std::int16_t* b = &boxes_[2 * D * static_cast<std::size_t>(box.index(c, stride))];
     for (int k = 0; k < D; ++k) {
       units(p.x[i][k] - x_build[f][k], ulo, uhi);
       b[k] = static_cast<std::int16_t>(std::min<int>(b[k], ulo));
@@ -230,7 +230,7 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
   std::vector<std::size_t> send_at{0}, receive_at{0};
   for (int q = 0; q < size; ++q) {
     if (q == rank || own.empty() || boxes[q].empty()) continue;
-    const Cells out = own.meet(boxes[q].grown(1)), in = boxes[q].meet(box_);
+    const Cells out = own.meet(boxes[q].grown(1)), in = boxes[q].meet(box);
     if (out.empty()) continue;
     partners.push_back(q);
     send_at.push_back(send_at.back() + 2 * D * static_cast<std::size_t>(out.size()));
@@ -243,7 +243,7 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
   for (std::size_t m = 0; m < partners.size(); ++m) {
     const int q = partners[m];
     std::int16_t* out = send_.data() + send_at[m];
-    for_each_cell(own.meet(boxes[q].grown(1)), box_,
+    for_each_cell(own.meet(boxes[q].grown(1)), box,
                   [&](const std::array<int, D>&, std::int64_t at) {
                     out = std::copy_n(&boxes_[2 * D * static_cast<std::size_t>(at)], 2 * D, out);
                   });
@@ -257,7 +257,7 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
   MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   for (std::size_t m = 0; m < partners.size(); ++m) {
     const std::int16_t* in = receive_.data() + receive_at[m];
-    for_each_cell(boxes[partners[m]].meet(box_), box_,
+    for_each_cell(boxes[partners[m]].meet(box), box,
                   [&](const std::array<int, D>&, std::int64_t at) {
                     std::int16_t* b = &boxes_[2 * D * static_cast<std::size_t>(at)];
                     for (int k = 0; k < D; ++k) {
@@ -295,7 +295,7 @@ bool RelativeListReuse<D>::holds(MPI_Comm comm, const Particles<D>& p,
     return e[0] <= e[D];  // nonempty
   };
   constexpr std::int64_t kLimit = static_cast<std::int64_t>(kUnits * kUnits);  // skin^2
-  for_each_cell(own, box_, [&](const std::array<int, D>& cell, std::int64_t at) {
+  for_each_cell(own, box, [&](const std::array<int, D>& cell, std::int64_t at) {
     if (!ok) return;
     const std::int16_t* fluid = &boxes_[2 * D * static_cast<std::size_t>(at)];
     if (fluid[0] > fluid[D]) return;  // no fluid here

@@ -1186,8 +1186,10 @@ class Simulation {
       // here, once.
       moved = neighbours_.displacement(particles_);
       MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_DOUBLE, MPI_MAX, comm_);
-      if (lists_valid(step, moved)) {
-        rebuilt_ = true;
+      bool keep = false;
+      timers_.time(t_neigh, [&] { keep = lists_valid(step, moved); });
+      rebuilt_ = true;  // either way: the lists were built on this step
+      if (keep) {
         timers_.time(t_select, [&] {
           neighbours_.select(particles_, kernel_, cache_w_, cache_g_, summed_density());
         });
@@ -1195,9 +1197,10 @@ class Simulation {
         track_memory();
         return;
       }
+    } else {
+      // The relative criterion's test counts as neighbour search ("neighbours").
+      timers_.time(t_neigh, [&] { rebuilt_ = !lists_valid(step, moved); });
     }
-    // The relative criterion's test counts as neighbour search ("neighbours").
-    timers_.time(t_neigh, [&] { rebuilt_ = !lists_valid(step, moved); });
     if (rebuilt_) {
       // The last step's lists are read no more (rebalance() reads the pair counts only): they
       // leave room for the migration's and the sort's copies instead of adding to the peak.

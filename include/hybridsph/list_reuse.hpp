@@ -57,17 +57,22 @@ class RelativeListReuse {
     std::int64_t size() const;
     Cells grown(int by) const;
     Cells meet(const Cells& o) const;
+    /// The strides of a cell array over this box, x fastest, and cell c's index in it.
+    std::array<std::int64_t, D> strides() const;
+    std::int64_t index(const std::array<int, D>& c,
+                       const std::array<std::int64_t, D>& stride) const;
   };
   /// Calls f(c, index in `region`) for every cell c of `part` (inside `region`), x fastest.
   template <class F>
   static void for_each_cell(const Cells& part, const Cells& region, F&& f);
 
-  /// The fluid's displacement boxes in the cells of box_, x fastest: 2 D int16 per cell, the
-  /// minima and the maxima of the displacement components in units of skin / 4096, each rounded
-  /// outwards and widened by one unit, so the test errs towards a rebuild (a displacement
-  /// beyond 8 skins answers "rebuild"); kEmpty when the cell is empty. Integer minima and
-  /// maxima merge exactly, so the merged boxes are the same for any decomposition. Released at
-  /// the end of every test: 12 B per cell of the grid around the rank's fluid in 3D.
+  /// The fluid's displacement boxes in the cells around this rank's fluid (its cells grown by one),
+  /// x fastest: 2 D int16 per cell, the minima and the maxima of the displacement components in
+  /// units of skin / 4096, each rounded outwards and widened by one unit, so the test errs towards
+  /// a rebuild (a displacement beyond 8 skins answers "rebuild"); kEmpty when the cell is empty.
+  /// Integer minima and maxima merge exactly, so the merged boxes are the same for any
+  /// decomposition. Released at the end of every test: 12 B per cell of the grid around the rank's
+  /// fluid in 3D.
   void release();
 
   /// Whether x lies within margin_ cells of the grid, and its cell c.
@@ -81,8 +86,7 @@ class RelativeListReuse {
 
   const CellGrid<D>& grid_;
   std::array<int, D> margin_;
-  Cells box_{};                               ///< the cells around this rank's fluid (grown by 1)
-  std::vector<std::int16_t> boxes_;           ///< per cell of box_, merged over the ranks
+  std::vector<std::int16_t> boxes_;           ///< per cell of the box, merged over the ranks
   std::vector<std::int16_t> send_, receive_;  ///< exchange buffers
   std::vector<std::uint64_t> walls_;
   bool walls_mapped_ = false, walls_outside_ = false;
