@@ -40,53 +40,8 @@ std::size_t capacity_bytes(const V& v) {
   return v.capacity() * sizeof(typename V::value_type);
 }
 
-// Candidate code (see neighbours.hpp): each candidate as the int16 step from the previous one
-// (from the particle itself for the first), or, when the step does not fit, kEscape and the
-// index as two 16-bit halves. A step is never 0 (the candidates are distinct and exclude the
-// particle), so kEscape is free.
-constexpr std::int16_t kEscape = std::numeric_limits<std::int16_t>::min();
-
-/// Whether candidate j after `prev` is coded as one step word (else: escape and two halves).
-inline bool short_step(std::int64_t prev, std::uint32_t j) {
-  const std::int64_t step = static_cast<std::int64_t>(j) - prev;
-  return step > kEscape && step <= std::numeric_limits<std::int16_t>::max();
-}
-
-/// Code words of candidate j after `prev`.
-inline std::size_t code_words(std::int64_t prev, std::uint32_t j) {
-  return short_step(prev, j) ? 1 : 3;
-}
-
-/// Writes candidate j after `prev` at `out`; returns the words written.
-inline std::size_t encode(std::int64_t prev, std::uint32_t j, std::int16_t* out) {
-  if (short_step(prev, j)) {
-    const std::int64_t step = static_cast<std::int64_t>(j) - prev;
-    out[0] = static_cast<std::int16_t>(step);
-    return 1;
-  }
-  out[0] = kEscape;
-  out[1] = static_cast<std::int16_t>(static_cast<std::uint16_t>(j & 0xffffu));
-  out[2] = static_cast<std::int16_t>(static_cast<std::uint16_t>(j >> 16));
-  return 3;
-}
-
-/// Calls f(j) for every candidate coded in [begin, end) of particle i, in order.
-template <class F>
-inline void decode(std::size_t i, const std::int16_t* code, std::size_t begin, std::size_t end,
-                   F&& f) {
-  std::int64_t j = static_cast<std::int64_t>(i);
-  for (std::size_t k = begin; k < end;) {
-    const std::int16_t c = code[k++];
-    if (c != kEscape) {
-      j += c;
-    } else {
-      j = static_cast<std::int64_t>(static_cast<std::uint16_t>(code[k])) |
-          (static_cast<std::int64_t>(static_cast<std::uint16_t>(code[k + 1])) << 16);
-      k += 2;
-    }
-    f(static_cast<std::uint32_t>(j));
-  }
-}
+using list_code::decode;
+using list_code::encode;
 
 /// Rows of the candidate search read this many entries past their end (the AVX2 scan works
 /// on groups of four): the cell-ordered arrays carry that much padding.
@@ -178,7 +133,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   // The last generation of pairs is not needed while the candidates are rebuilt (select()
   // sizes the next one from its count).
   if (!offsets_.empty()) last_pairs_ = offsets_.back();
-  release(index_);
+  release(code_);
   release(w_);
   release(g_);
 
@@ -276,7 +231,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
     std::size_t words = 0;
     std::int64_t prev = static_cast<std::int64_t>(i);
     for (std::size_t k = 0; k < found; ++k) {
-      words += code_words(prev, found_j[k]);
+      words += list_code::words(prev, found_j[k]);
       prev = found_j[k];
     }
     return words;
@@ -337,6 +292,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   for (std::size_t i = 0, f = 0; i < nlocal; ++i)
     if (particles.kind[i] == Kind::Fluid) x_build_[f++] = particles.x[i];
   HugeVector<std::uint32_t>(nlocal + 1, 0).swap(offsets_);
+  HugeVector<std::uint32_t>(nlocal + 1, 0).swap(code_offsets_);
   radius_ = radius;
   cached_w_ = cached_g_ = summed_density_ = false;
 }
@@ -364,84 +320,114 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
     g_scratch_.resize(most);
   }
 
-  // The pairs' arrays are sized from the last step's count plus 1/32; a step that needs more
-  // counts its pairs exactly and reallocates before filling (never a copy of a full array
-  // next to its grown copy: that would set the peak memory).
-  auto size_for = [&](std::size_t pairs) {
-    const std::size_t n = std::min(total, pairs + pairs / 32 + 256);
-    // The compaction below writes every candidate of a particle before it keeps the pairs.
-    grow_to(index_, n + most);
+  // The pairs' arrays are sized from the last step's counts plus 1/32; a step that needs more
+  // counts its pairs and code words exactly and reallocates before filling (never a copy of a
+  // full array next to its grown copy: that would set the peak memory).
+  struct Counts {
+    std::size_t pairs, words;
+  };
+  auto size_for = [&](Counts c) {
+    const std::size_t n = std::min(total, c.pairs + c.pairs / 32 + 256);
+    grow_to(code_, std::min(3 * total, c.words + c.words / 32 + 256));
     if (cache_g) grow_to(g_, n);
     if (cache_w) grow_to(w_, n);
   };
   auto count_exact = [&] {
-    std::size_t pairs = 0;
+    Counts c{0, 0};
     for (std::size_t i = 0; i < nlocal; ++i) {
       const Vec<D> xi = x[i];
-      decode(i, code, cand_offsets_[i], cand_offsets_[i + 1],
-             [&](std::uint32_t j) { pairs += (x[j] - xi).squaredNorm() < H2 ? 1 : 0; });
+      std::int64_t prev = static_cast<std::int64_t>(i);
+      decode(i, code, cand_offsets_[i], cand_offsets_[i + 1], [&](std::uint32_t j) {
+        if ((x[j] - xi).squaredNorm() >= H2) return;
+        ++c.pairs;
+        c.words += list_code::words(prev, j);
+        prev = j;
+      });
     }
-    return pairs;
+    return c;
   };
-  if (last_pairs_ == 0 && index_.empty()) last_pairs_ = count_exact();  // a run's first
-  size_for(last_pairs_);
+  if (last_pairs_ == 0 && code_.empty()) {  // a run's first
+    const Counts c = count_exact();
+    last_pairs_ = c.pairs;
+    last_code_ = c.words;
+  }
+  size_for({last_pairs_, last_code_});
+  if (found_.size() < most + 1) found_.resize(most + 1);
 
   // Returns false (and stops) when the arrays are too short for this step's pairs.
   auto fill = [&]() -> bool {
-    std::size_t out = 0;
+    std::size_t out = 0, words = 0;
     offsets_[0] = 0;
-    std::uint32_t* out_index = index_.data();
+    code_offsets_[0] = 0;
+    std::uint32_t* kept = found_.data();
     for (std::size_t i = 0; i < nlocal; ++i) {
       const std::size_t begin = cand_offsets_[i], end = cand_offsets_[i + 1];
-      const std::size_t start = out;
-      // i's candidates: at most its code words and at most the fullest list's.
-      if (index_.size() < out + std::min(end - begin, most)) return false;
       const Vec<D> xi = x[i];
-      // Branch-free compaction: every candidate is written, the count advances only for
-      // pairs inside the support.
+      // Branch-free compaction into kept: every candidate is written, the count advances only
+      // for pairs inside the support.
+      std::size_t m = 0;
       if (cache) {
         double* r2 = r2_.data();
         decode(i, code, begin, end, [&](std::uint32_t j) {
           const double d2 = (x[j] - xi).squaredNorm();
-          out_index[out] = j;
-          r2[out - start] = d2;
-          out += d2 < H2 ? 1 : 0;
+          kept[m] = j;
+          r2[m] = d2;
+          m += d2 < H2 ? 1 : 0;
         });
-        const std::size_t m = out - start;
-        if ((cache_g && g_.size() < out) || (cache_w && w_.size() < out)) return false;
+        if ((cache_g && g_.size() < out + m) || (cache_w && w_.size() < out + m)) return false;
         kernel.values(r2, w_scratch_.data(), g_scratch_.data(), m);
         if (cache_g) {
-          PairReal* gk = g_.data() + start;
+          PairReal* gk = g_.data() + out;
           for (std::size_t k = 0; k < m; ++k) gk[k] = static_cast<PairReal>(g_scratch_[k]);
         }
         if (cache_w) {
-          PairReal* wk = w_.data() + start;
+          PairReal* wk = w_.data() + out;
           for (std::size_t k = 0; k < m; ++k) wk[k] = static_cast<PairReal>(w_scratch_[k]);
         }
         if (sum_density) {
           double sum = masses[i] * w0;
           for (std::size_t k = 0; k < m; ++k)
-            sum += masses[out_index[start + k]] *
-                   static_cast<double>(static_cast<PairReal>(w_scratch_[k]));
+            sum += masses[kept[k]] * static_cast<double>(static_cast<PairReal>(w_scratch_[k]));
           rho[i] = sum;
         }
       } else {
         decode(i, code, begin, end, [&](std::uint32_t j) {
-          out_index[out] = j;
-          out += (x[j] - xi).squaredNorm() < H2 ? 1 : 0;
+          kept[m] = j;
+          m += (x[j] - xi).squaredNorm() < H2 ? 1 : 0;
         });
       }
+      // At most 3 words per pair: the exact count only when that bound does not fit.
+      if (words + 3 * m > code_.size()) {
+        std::size_t need = 0;
+        std::int64_t prev = static_cast<std::int64_t>(i);
+        for (std::size_t k = 0; k < m; ++k) {
+          need += list_code::words(prev, kept[k]);
+          prev = kept[k];
+        }
+        if (words + need > code_.size()) return false;
+      }
+      std::int64_t prev = static_cast<std::int64_t>(i);
+      for (std::size_t k = 0; k < m; ++k) {
+        words += encode(prev, kept[k], code_.data() + words);
+        prev = kept[k];
+      }
+      out += m;
+      if (words > std::numeric_limits<std::uint32_t>::max())
+        throw std::length_error(
+            "neighbour lists: more than 2^32 - 1 pair words on one rank; use more ranks");
       offsets_[i + 1] = static_cast<std::uint32_t>(out);
+      code_offsets_[i + 1] = static_cast<std::uint32_t>(words);
     }
     last_pairs_ = out;
+    last_code_ = words;
     return true;
   };
   if (!fill()) {
-    const std::size_t pairs = count_exact();
-    release(index_);
+    const Counts c = count_exact();
+    release(code_);
     release(w_);
     release(g_);
-    size_for(pairs);
+    size_for(c);
     if (!fill()) throw std::logic_error("neighbour lists: the pairs outgrew their exact count");
   }
   if (!cache_w) release(w_);
@@ -453,7 +439,7 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
 
 template <int D>
 void NeighbourList<D>::release_pairs() {
-  release(index_);
+  release(code_);
   release(w_);
   release(g_);
 }
@@ -467,9 +453,9 @@ void NeighbourList<D>::release_candidates() {
 template <int D>
 std::size_t NeighbourList<D>::bytes() const {
   return capacity_bytes(cand_offsets_) + capacity_bytes(cand_code_) + capacity_bytes(x_build_) +
-         capacity_bytes(offsets_) + capacity_bytes(index_) + capacity_bytes(w_) +
-         capacity_bytes(g_) + capacity_bytes(r2_) + capacity_bytes(w_scratch_) +
-         capacity_bytes(g_scratch_);
+         capacity_bytes(offsets_) + capacity_bytes(code_offsets_) + capacity_bytes(code_) +
+         capacity_bytes(found_) + capacity_bytes(w_) + capacity_bytes(g_) + capacity_bytes(r2_) +
+         capacity_bytes(w_scratch_) + capacity_bytes(g_scratch_);
 }
 
 template <int D>
@@ -485,11 +471,13 @@ template <int D>
 void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& grid,
                              double radius) {
   build(particles, grid, radius, WallLists::All);
-  HugeVector<std::uint32_t>(n_candidates_).swap(index_);
+  // The pairs are the candidates: their code, and the pair numbers counted from it.
+  code_.assign(cand_code_.begin(), cand_code_.end());
+  code_offsets_.assign(cand_offsets_.begin(), cand_offsets_.end());
   offsets_[0] = 0;
   for (std::size_t i = 0, out = 0; i + 1 < cand_offsets_.size(); ++i) {
     decode(i, cand_code_.data(), cand_offsets_[i], cand_offsets_[i + 1],
-           [&](std::uint32_t j) { index_[out++] = j; });
+           [&](std::uint32_t) { ++out; });
     offsets_[i + 1] = static_cast<std::uint32_t>(out);
   }
 }

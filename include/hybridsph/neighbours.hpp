@@ -9,7 +9,7 @@
 //    every rank);
 //  * pairs (select()): every step, the candidates closer than the support at the current
 //    positions, in the candidates' order, with W and dW/dr / r cached per pair when a phase
-//    reuses them. offset/index/w/g/for_each describe these pairs. When the only reader of W
+//    reuses them. offset/w/g/for_each describe these pairs. When the only reader of W
 //    is the summation density, select() sums it instead, straight into the caller's array
 //    (the particles' rho): no W per pair, and no copy of the density kept by the list.
 // A pair that is within the support now was within support + skin at the build (each partner
@@ -29,6 +29,7 @@
 #include "hybridsph/particles.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace hybridsph {
@@ -42,6 +43,59 @@ using PairReal = double;
 #else
 using PairReal = float;
 #endif
+
+/// The code of a list of particle indices (the candidates and the pairs alike): each index as
+/// the int16 step from the previous one (from the list's particle itself for the first), or,
+/// when the step does not fit, kEscape and the index as two 16-bit halves. A step is never 0
+/// (the entries are distinct and exclude the particle), so kEscape is free. Storage is sorted
+/// by cell (Simulation::sort_by_cell), so most steps are small: ~2 B per entry instead of 4
+/// (issue 8's memory target).
+namespace list_code {
+
+inline constexpr std::int16_t kEscape = std::numeric_limits<std::int16_t>::min();
+
+/// Whether index j after `prev` is coded as one step word (else: escape and two halves).
+inline bool short_step(std::int64_t prev, std::uint32_t j) {
+  const std::int64_t step = static_cast<std::int64_t>(j) - prev;
+  return step > kEscape && step <= std::numeric_limits<std::int16_t>::max();
+}
+
+/// Code words of index j after `prev`.
+inline std::size_t words(std::int64_t prev, std::uint32_t j) {
+  return short_step(prev, j) ? 1 : 3;
+}
+
+/// Writes index j after `prev` at `out`; returns the words written.
+inline std::size_t encode(std::int64_t prev, std::uint32_t j, std::int16_t* out) {
+  if (short_step(prev, j)) {
+    out[0] = static_cast<std::int16_t>(static_cast<std::int64_t>(j) - prev);
+    return 1;
+  }
+  out[0] = kEscape;
+  out[1] = static_cast<std::int16_t>(static_cast<std::uint16_t>(j & 0xffffu));
+  out[2] = static_cast<std::int16_t>(static_cast<std::uint16_t>(j >> 16));
+  return 3;
+}
+
+/// Calls f(j) for every index coded in code[begin, end) of particle i's list, in order.
+template <class F>
+inline void decode(std::size_t i, const std::int16_t* code, std::size_t begin, std::size_t end,
+                   F&& f) {
+  std::int64_t j = static_cast<std::int64_t>(i);
+  for (std::size_t k = begin; k < end;) {
+    const std::int16_t c = code[k++];
+    if (c != kEscape) [[likely]] {
+      j += c;
+    } else {
+      j = static_cast<std::int64_t>(static_cast<std::uint16_t>(code[k])) |
+          (static_cast<std::int64_t>(static_cast<std::uint16_t>(code[k + 1])) << 16);
+      k += 2;
+    }
+    f(static_cast<std::uint32_t>(j));
+  }
+}
+
+}  // namespace list_code
 
 /// Which wall particles get lists: none, or with their fluid partners only (a sum over a
 /// wall's fluid neighbours, e.g. the Adami wall pressure), or with every partner.
@@ -91,10 +145,10 @@ class NeighbourList {
   void build(const Particles<D>& particles, const CellGrid<D>& grid,
              const SmoothingKernel<D>& kernel);
 
-  /// Pair k = offset(i) .. offset(i + 1) - 1 of particle i: neighbour index(k), and with the
-  /// kernel cache, w(k) = W(r) and g(k) = dW/dr / r, so grad_i W = g(k) * (x_i - x_j).
+  /// Pair k = offset(i) .. offset(i + 1) - 1 of particle i, with the kernel cache w(k) = W(r)
+  /// and g(k) = dW/dr / r, so grad_i W = g(k) * (x_i - x_j). The neighbour of pair k is what
+  /// for_each() gives with it: the indices are coded (list_code), not stored one per pair.
   std::size_t offset(std::size_t i) const { return offsets_[i]; }
-  std::uint32_t index(std::size_t k) const { return index_[k]; }
   double w(std::size_t k) const { return static_cast<double>(w_[k]); }
   double g(std::size_t k) const { return static_cast<double>(g_[k]); }
 
@@ -102,8 +156,19 @@ class NeighbourList {
   /// loop of the code, so that sums keep the order the determinism rule needs.
   template <class F>
   void for_each(std::size_t i, F&& f) const {
-    const std::size_t end = offsets_[i + 1];
-    for (std::size_t k = offsets_[i]; k < end; ++k) f(index_[k], k);
+    const std::size_t k0 = offsets_[i], n = offsets_[i + 1] - k0;
+    const std::size_t c0 = code_offsets_[i], c1 = code_offsets_[i + 1];
+    if (c1 - c0 == n) [[likely]] {  // one word per pair: no escape, a counted loop
+      const std::int16_t* code = code_.data() + c0;
+      std::int64_t j = static_cast<std::int64_t>(i);
+      for (std::size_t q = 0; q < n; ++q) {
+        j += code[q];
+        f(static_cast<std::uint32_t>(j), k0 + q);
+      }
+      return;
+    }
+    std::size_t k = k0;
+    list_code::decode(i, code_.data(), c0, c1, [&](std::uint32_t j) { f(j, k++); });
   }
 
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
@@ -126,12 +191,9 @@ class NeighbourList {
   std::size_t bytes() const;
 
  private:
-  // Candidates (Verlet lists) and the local fluid positions at their build. A particle's
-  // candidates are coded in cand_code_[cand_offsets_[i], cand_offsets_[i + 1]): each as its
-  // int16 step from the previous candidate (from i for the first), or an escape word and the
-  // 32-bit index when the step does not fit. Storage is sorted by cell (Simulation::
-  // sort_by_cell), so most steps are small: ~2 B per candidate instead of 4 (issue 8's memory
-  // target). Offsets are 32-bit: build() refuses more than 2^32 - 1 words on one rank.
+  // Candidates (Verlet lists) and the local fluid positions at their build. Particle i's
+  // candidates are coded (list_code) in cand_code_[cand_offsets_[i], cand_offsets_[i + 1]).
+  // Offsets are 32-bit: build() and select() refuse more than 2^32 - 1 words on one rank.
   HugeVector<std::uint32_t> cand_offsets_;
   HugeVector<std::int16_t> cand_code_;
   std::size_t n_candidates_ = 0, most_ = 0;  ///< candidates in all, and of the fullest list
@@ -140,11 +202,17 @@ class NeighbourList {
   double radius_ = 0.0;
   // The pairs of this step (the arrays hold a little more than offsets_.back(): grown to an
   // estimate of the step's count, never by doubling).
-  HugeVector<std::uint32_t> offsets_;
-  HugeVector<std::uint32_t> index_;
+  // Pair k of particle i is pair number offsets_[i] + n (its W and dW/dr / r: w_[k], g_[k]);
+  // the neighbours' indices are coded as the candidates' are (list_code), particle i's in
+  // code_[code_offsets_[i], code_offsets_[i + 1]): ~2 B per pair instead of 4 (a 4-byte index
+  // per pair was 29 % of the peak memory of a DFSPH run at 537,728 particles).
+  HugeVector<std::uint32_t> offsets_, code_offsets_;
+  HugeVector<std::int16_t> code_;
   HugeVector<PairReal> w_, g_;
+  std::vector<std::uint32_t> found_;                ///< one particle's candidates during select()
   std::vector<double> r2_, w_scratch_, g_scratch_;  ///< one particle's r^2, W, dW/dr / r
   std::size_t last_pairs_ = 0;                      ///< the pair count of the last select()
+  std::size_t last_code_ = 0;                       ///< the pairs' code words of the last select()
   bool cached_w_ = false, cached_g_ = false, summed_density_ = false;
 };
 

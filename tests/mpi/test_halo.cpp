@@ -93,7 +93,7 @@ void check_migration_and_halo(std::array<bool, 3> periodic) {
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < p.n_local; ++i) {
     std::multiset<std::int64_t> found, expected;
-    for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) found.insert(p.id[nl.index(k)]);
+    nl.for_each(i, [&](std::uint32_t j, std::size_t) { found.insert(p.id[j]); });
     for (int j = 0; j < n; ++j) {
       if (j == p.id[i]) continue;
       Vec<2> d = p.x[i] - all[j];

@@ -53,7 +53,7 @@ void check_against_brute_force(std::array<bool, 3> periodic) {
   std::size_t total = 0;
   for (int i = 0; i < n; ++i) {
     std::multiset<std::int64_t> found, expected;
-    for (std::size_t k = nl.offset(i); k < nl.offset(i + 1); ++k) found.insert(p.id[nl.index(k)]);
+    nl.for_each(i, [&](std::uint32_t j, std::size_t) { found.insert(p.id[j]); });
     for (int j = 0; j < n; ++j)
       if (j != i && distance<D>(p.x[i], p.x[j], L, periodic) < radius) expected.insert(j);
     EXPECT_EQ(found, expected) << "particle " << i;
@@ -94,8 +94,7 @@ TEST(NeighbourTest, OrderIndependentOfStorage) {
   a.build(p, grid, radius);
   std::vector<std::vector<std::int64_t>> ids(600);
   for (std::size_t i = 0; i < 600; ++i)
-    for (std::size_t k = a.offset(i); k < a.offset(i + 1); ++k)
-      ids[p.id[i]].push_back(p.id[a.index(k)]);
+    a.for_each(i, [&](std::uint32_t j, std::size_t) { ids[p.id[i]].push_back(p.id[j]); });
 
   std::vector<std::size_t> order(600);
   for (std::size_t i = 0; i < 600; ++i) order[i] = i;
@@ -105,15 +104,17 @@ TEST(NeighbourTest, OrderIndependentOfStorage) {
   b.build(p, grid, radius);
   for (std::size_t i = 0; i < 600; ++i) {
     std::vector<std::int64_t> got;
-    for (std::size_t k = b.offset(i); k < b.offset(i + 1); ++k) got.push_back(p.id[b.index(k)]);
+    b.for_each(i, [&](std::uint32_t j, std::size_t) { got.push_back(p.id[j]); });
     EXPECT_EQ(got, ids[p.id[i]]);
   }
 }
 
-// The candidates are coded as int16 steps between storage indices, with an escape for longer
-// steps (neighbours.hpp). 70,000 particles in random storage order put most steps beyond
-// +-32767, so both codings are exercised: the candidates and the selected pairs of 300
-// particles equal a brute-force search over all of them, and so does the selection's density.
+// The candidates and the pairs are coded as int16 steps between storage indices, with an
+// escape for longer steps (neighbours.hpp, list_code). 70,000 particles in random storage order
+// put most steps beyond +-32767, so both codings are exercised: the candidates and the selected
+// pairs of 300 particles equal a brute-force search over all of them, and so does the
+// selection's density; a second selection caches dW/dr / r, and pair k of for_each() carries the
+// value of its own neighbour (for_each() reads lists with escapes apart from the short ones).
 TEST(NeighbourTest, LongIndexStepsBetweenCandidatesAreExact) {
   const double L = 1.0, H = 0.008, skin = 0.002;
   const int n = 70000;
@@ -141,6 +142,21 @@ TEST(NeighbourTest, LongIndexStepsBetweenCandidatesAreExact) {
     pairs += expected.size();
   }
   EXPECT_GT(pairs, 300u);  // the test really has neighbours
+
+  nl.select(p, W, /*cache_w=*/false, /*cache_g=*/true);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); i += n / 300) {
+    std::size_t next = nl.offset(i);
+    nl.for_each(i, [&](std::uint32_t j, std::size_t k) {
+      EXPECT_EQ(k, next++) << "particle " << i;
+      const double r = (p.x[i] - p.x[j]).norm();
+      EXPECT_EQ(nl.g(k), static_cast<double>(static_cast<PairReal>(W.dWdr(r) / r)))
+          << "particle " << i << ", neighbour " << j;
+      ++checked;
+    });
+    EXPECT_EQ(next, nl.offset(i + 1));
+  }
+  EXPECT_EQ(checked, pairs);
 }
 
 // Verlet lists: candidates within H + skin built once, particles then moved by up to half the
