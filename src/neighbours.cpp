@@ -226,17 +226,6 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
     return particles.kind[i] == Kind::Fluid || walls != WallLists::None;
   };
 
-  // The code words of the `found` candidates of particle i in found_j.
-  auto words_of = [&](std::size_t i, std::size_t found) {
-    std::size_t words = 0;
-    std::int64_t prev = static_cast<std::int64_t>(i);
-    for (std::size_t k = 0; k < found; ++k) {
-      words += list_code::words(prev, found_j[k]);
-      prev = found_j[k];
-    }
-    return words;
-  };
-
   // The code words are written in one search, into an array sized from the last build's count
   // plus 1/32 (particles move little between builds). When that is too short, or at the
   // first build, a counting search sizes it exactly and a second search fills it: the
@@ -253,12 +242,9 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
       if (!listed(i)) continue;
       const std::size_t found = search(i);
       // At most 3 words per candidate: the exact count only when that bound does not fit.
-      if (out + 3 * found > words && out + words_of(i, found) > words) return false;
-      std::int64_t prev = static_cast<std::int64_t>(i);
-      for (std::size_t k = 0; k < found; ++k) {
-        out += encode(prev, found_j[k], cand_code_.data() + out);
-        prev = found_j[k];
-      }
+      if (out + 3 * found > words && out + list_code::words(i, found_j.data(), found) > words)
+        return false;
+      out += encode(i, found_j.data(), found, cand_code_.data() + out);
       n_candidates_ += found;
       most_ = std::max(most_, found);
     }
@@ -269,7 +255,7 @@ void NeighbourList<D>::build(const Particles<D>& particles, const CellGrid<D>& g
   auto count_words = [&] {
     std::size_t words = 0;
     for (std::size_t i = 0; i < nlocal; ++i)
-      if (listed(i)) words += words_of(i, search(i));
+      if (listed(i)) words += list_code::words(i, found_j.data(), search(i));
     return words;
   };
   auto check = [](std::size_t words) {
@@ -397,20 +383,9 @@ void NeighbourList<D>::select(const Particles<D>& particles, const SmoothingKern
         });
       }
       // At most 3 words per pair: the exact count only when that bound does not fit.
-      if (words + 3 * m > code_.size()) {
-        std::size_t need = 0;
-        std::int64_t prev = static_cast<std::int64_t>(i);
-        for (std::size_t k = 0; k < m; ++k) {
-          need += list_code::words(prev, kept[k]);
-          prev = kept[k];
-        }
-        if (words + need > code_.size()) return false;
-      }
-      std::int64_t prev = static_cast<std::int64_t>(i);
-      for (std::size_t k = 0; k < m; ++k) {
-        words += encode(prev, kept[k], code_.data() + words);
-        prev = kept[k];
-      }
+      if (words + 3 * m > code_.size() && words + list_code::words(i, kept, m) > code_.size())
+        return false;
+      words += encode(i, kept, m, code_.data() + words);
       out += m;
       if (words > std::numeric_limits<std::uint32_t>::max())
         throw std::length_error(

@@ -77,6 +77,29 @@ inline std::size_t encode(std::int64_t prev, std::uint32_t j, std::int16_t* out)
   return 3;
 }
 
+/// Code words of particle i's list js[0 .. n).
+inline std::size_t words(std::size_t i, const std::uint32_t* js, std::size_t n) {
+  std::size_t w = 0;
+  std::int64_t prev = static_cast<std::int64_t>(i);
+  for (std::size_t k = 0; k < n; ++k) {
+    w += words(prev, js[k]);
+    prev = js[k];
+  }
+  return w;
+}
+
+/// Writes particle i's list js[0 .. n) at `out`; returns the words written.
+inline std::size_t encode(std::size_t i, const std::uint32_t* js, std::size_t n,
+                          std::int16_t* out) {
+  std::size_t w = 0;
+  std::int64_t prev = static_cast<std::int64_t>(i);
+  for (std::size_t k = 0; k < n; ++k) {
+    w += encode(prev, js[k], out + w);
+    prev = js[k];
+  }
+  return w;
+}
+
 /// Calls f(j) for every index coded in code[begin, end) of particle i's list, in order.
 template <class F>
 inline void decode(std::size_t i, const std::int16_t* code, std::size_t begin, std::size_t end,
