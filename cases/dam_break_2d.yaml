@@ -1,5 +1,5 @@
 # 2D dam break: a water column 1 m wide and 2 m high collapses in a 4 m tank
-# (Martin & Moyce 1952; surge-front data in ../shared/reference/dam_break_surge_front.csv).
+# (Martin & Moyce 1952; surge-front data in data/reference/dam_break_surge_front.csv).
 # 50 x 100 = 5,000 fluid particles. Run with -np 1 or 2; other methods through
 #   --set method.type=pcisph  or  --set method.type=hybrid
 name: dam_break_2d

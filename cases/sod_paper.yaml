@@ -1,7 +1,7 @@
-# Sod shock tube as printed in the paper (METHOD.md, "The paper's experiments"):
+# Sod shock tube as printed in the paper (docs/paper.md, "The paper's experiments"):
 #   domain [-0.5, 0.5]; left (rho, p, v) = (1, 1, 0) on [-0.5, 0) with n_h = 1200 particles,
 #   right (0.125, 0.1, 0) on (0, 0.5] with n_l = 300, mu = 0, dt = 4e-4, compared at t = 0.15.
-# Masses (METHOD.md point 10): the printed single mass m = 4.39e-3 does not reproduce the
+# Masses (docs/paper.md point 10): the printed single mass m = 4.39e-3 does not reproduce the
 # densities (1200 * 4.39e-3 / 0.5 = 10.5, not 1), so each block takes its mass from
 # rho * dx (no mass override): dx_left = 0.5/1200, dx_right = 0.5/300, i.e. 4:1 spacing and
 # masses m_left = 4.17e-4, m_right = 2.08e-4 (up to the lattice normalisation of

@@ -90,7 +90,7 @@ class Sod(Problem):
     key, title = "sod", "Sod shock tube, equal masses (cases/sod_equal_mass.yaml)"
     error_name = "L1(rho)"
     reference = ("exact Riemann solution (Toro 2009 ch. 4, star state checked against "
-                 "../shared/reference/README.md); L1 = mean |rho - rho_exact| over the particles "
+                 "data/reference/README.md); L1 = mean |rho - rho_exact| over the particles "
                  "with |x| <= 0.5 at t = 0.15 (the anchor's norm)")
     anchor = {1: 3.02e-3, 2: 1.70e-3, 4: 1.09e-3, 8: 7.15e-4}
 
@@ -256,7 +256,7 @@ class TaylorGreen(Problem):
 class Poiseuille(Problem):
     key, title = "poiseuille", "Poiseuille start-up (cases/atlas/poiseuille.yaml)"
     error_name = "rms (u - u_series) / u_max"
-    reference = ("series solution (Morris, Fox & Zhu 1997; ../shared/reference/README.md, sign for "
+    reference = ("series solution (Morris, Fox & Zhu 1997; data/reference/README.md, sign for "
                  "a force along +x) at t = 10 s, rms over the fluid particles, relative to the "
                  "steady peak u_max = F d^2 / (8 nu) = 0.1 m/s")
     F, NU, D = 0.008, 0.01, 1.0

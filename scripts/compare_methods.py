@@ -108,7 +108,7 @@ def main():
 
     lines += ["", f"## Dam break (cases/dam_break_2d.yaml, t = {args.dam_end} s)", "",
               "Surge front Z = x_front / a against Martin & Moyce (1952), T = t sqrt(2 g / a), a = 1 m "
-              "(../shared/reference/dam_break_surge_front.csv).", "",
+              "(data/reference/dam_break_surge_front.csv).", "",
               "| method | steps | wall [s] | particle-steps/s | T | Z | Z measured | max density error | extra |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for m in METHODS:

@@ -19,9 +19,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BINARY = os.path.join(ROOT, "build", "release", "hybridsph")
-REFERENCE = os.path.join(ROOT, "..", "shared", "reference")
-if not os.path.isdir(REFERENCE):
-    REFERENCE = "/work/shared/reference"
+REFERENCE = os.path.join(ROOT, "data", "reference")
 
 # The liquid methods and readings (docs/method.md, "Liquid readings"), as --set overrides.
 LIQUID = {
@@ -188,7 +186,7 @@ SOD_L, SOD_R, SOD_GAMMA = (1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 1.4
 
 
 def check_riemann():
-    """The star state of ../shared/reference/README.md (p*, u*, rho*_L, rho*_R)."""
+    """The star state of data/reference/README.md (p*, u*, rho*_L, rho*_R)."""
     p, u = riemann_star(SOD_L, SOD_R, SOD_GAMMA)
     rho = riemann_density(SOD_L, SOD_R, SOD_GAMMA, np.array([u - 1e-9, u + 1e-9]))
     ref = (0.30313017805064707, 0.92745262004895057, 0.42631942817849544, 0.26557371170530708)
@@ -209,7 +207,7 @@ def surge_front_data():
     return {k: np.array(sorted(v)) for k, v in rows.items()}
 
 
-# --- Poiseuille start-up (Morris, Fox & Zhu 1997; ../shared/reference/README.md) -------------
+# --- Poiseuille start-up (Morris, Fox & Zhu 1997; data/reference/README.md) -------------
 
 def poiseuille(y, t, F, nu, d, terms=200):
     """Start-up flow between plates y = 0 and y = d driven by the body force F > 0 along x, from

@@ -153,13 +153,13 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
          "Expected neighbours at rest for the 2D square lattice (fluid sites strictly within H): "
          "s = 1.5: 8, 2.0: 12, 2.6: 20, 3.0: 28, 4.0: 48.", ""]
     L += ["## The paper's claims", "",
-          "- Abstract (../shared/seed/, the Spanish paper): \"we obtain stable and realistic fluid "
+          "- Abstract (the paper, the Spanish paper): \"we obtain stable and realistic fluid "
           "simulation, even with higher time steps\"; stable \"even when the number of neighbouring "
           "particles is low\".",
           "- Conclusion 4: \"a stable and efficient model for a wide range of values ... confirmed by "
           "the results shown in Table 1. Of special interest is the range of the number of neighbouring "
           "particles in which we can operate and the time steps at which the system is stable.\"",
-          "- Table 1 itself is not in the text we have (../shared/METHOD.md: \"ranges of neighbour "
+          "- Table 1 itself is not in the text we have (docs/paper.md: \"ranges of neighbour "
           "counts and time steps in which the model stays stable. The project measures its own.\"): "
           "no number of the paper can be compared cell by cell; the map below is that measurement.", ""]
     # Summary: where stability ends, per method.

@@ -2,7 +2,7 @@
 # between two plates y = 0 and y = d = 1 m, periodic along x, driven from t = 0 by a body force
 # F = 0.008 m/s^2 along +x (effects.gravity is the body force). nu = 0.01 m^2/s: the steady
 # profile F y (d - y) / (2 nu) peaks at u_max = F d^2 / (8 nu) = 0.1 m/s (Re = u_max d / nu = 10);
-# the start-up follows the series of ../shared/reference/README.md (sign for a force along +x
+# the start-up follows the series of data/reference/README.md (sign for a force along +x
 # in scripts/sphrun.py, poiseuille()); the viscous time d^2 / nu = 100 s, compared at t = 10 s
 # (the lowest mode at exp(-pi^2 / 10) = 0.37 of its start). Reference speed u_max (the default
 # sqrt(2 g H) would take the body force for gravity): c0 = 10 u_max for WCSPH and PCISPH.

@@ -10,7 +10,7 @@ tests/convergence/CMakeLists.txt registers it as a known failure with the measur
 
 The references (exact Riemann solution, Taylor-Green decay) are those of scripts/sphrun.py,
 which scripts/atlas.py uses too; the Riemann solver there is checked against the star state of
-../shared/reference/README.md before any comparison.
+data/reference/README.md before any comparison.
 """
 import argparse
 import math

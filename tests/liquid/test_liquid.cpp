@@ -17,7 +17,7 @@
 //                           exp(-2 nu k^2 t) (Lamb 1932, art. 348), 0.176 m -> 9 mm at 3 s.
 //   Liquid.DamBreak         cases/dam_break_2d.yaml at dx = 0.04 m to T = 3: surge front
 //                           Z = x_front / a (largest x of fluid below 5 cm) within 15 % of
-//                           Martin & Moyce (1952) (../shared/reference/dam_break_surge_front.csv,
+//                           Martin & Moyce (1952) (data/reference/dam_break_surge_front.csv,
 //                           both column widths pooled, linear interpolation) at every snapshot
 //                           with T in [1, 3]; energy: E(t) - E(0) <= 2 dt max|P| + E_el, the
 //                           bound of docs/method.md ("Energy bound of the liquid battery").
@@ -382,7 +382,7 @@ TEST(Liquid, HydrostaticTank) {
   // Checks in a lambda: a failed ASSERT leaves it, never the barrier below.
   if (rank() == 0)
     [&] {
-      const double eta = 0.01, rho0 = c.material.rho0;  // eta: the paper's 1 % (METHOD.md)
+      const double eta = 0.01, rho0 = c.material.rho0;  // eta: the paper's 1 % (docs/paper.md)
       const double support = c.kernel.support * c.dx;
       const int n = snapshot_count(dir);
       std::vector<double> y, rho, p;

@@ -20,7 +20,7 @@
 // a = 1 m wide, 2 m high) with method dfsph; the surge front Z = x_front / a (the largest x of
 // the fluid below 5 cm, as scripts/compare_methods.py measures it) at every snapshot with
 // T = t sqrt(2 g / a) in [1, 3] is within 15 % of Martin & Moyce (1952)
-// (../shared/reference/dam_break_surge_front.csv, interpolated in T over all its Martin & Moyce
+// (data/reference/dam_break_surge_front.csv, interpolated in T over all its Martin & Moyce
 // rows, as the script does). The fast variant runs the case at dx = 0.04 m (1,250 particles),
 // the full one (label slow) at the case's dx = 0.02 m.
 #include "hybridsph/case.hpp"
@@ -184,7 +184,7 @@ void expect_surge_front(const std::vector<std::string>& overrides, const std::st
   if (rank == 0)
     [&] {  // a lambda: a failed ASSERT leaves it, and rank 0 still meets the barrier
       const auto reference = martin_moyce();
-      ASSERT_FALSE(reference.empty()) << "../shared/reference/dam_break_surge_front.csv not found";
+      ASSERT_FALSE(reference.empty()) << "data/reference/dam_break_surge_front.csv not found";
       const std::string json = read_text(dir / "summary.json");
       std::cout << "[" << tag << "] " << json_number(json, "", "steps") << " steps, wall " << wall
                 << " s; density iterations mean "

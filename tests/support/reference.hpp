@@ -1,9 +1,7 @@
-// Experimental reference data of ../shared/reference (the project brief's, beside the
-// repository; one level further up for a git worktree), read by the tests that check against it.
+// Experimental reference data of data/reference, read by the tests that check against it.
 #pragma once
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,17 +11,11 @@
 
 namespace hybridsph::testing {
 
-/// The file `name` of the reference directory: HYBRIDSPH_REFERENCE_DIR if set, else the first
-/// `shared/reference` beside the source tree or up to three levels above it. Empty if missing.
+/// The file `name` of the repository's reference directory (data/reference, each file with its
+/// source cited in data/reference/README.md). Empty if missing: the caller fails the test.
 inline std::filesystem::path reference_file(const std::string& name) {
-  if (const char* env = std::getenv("HYBRIDSPH_REFERENCE_DIR"))
-    return std::filesystem::path(env) / name;
-  std::filesystem::path dir = HYBRIDSPH_SOURCE_DIR;
-  for (int up = 0; up < 4; ++up, dir = dir.parent_path()) {
-    const auto f = dir / ".." / "shared" / "reference" / name;
-    if (std::filesystem::exists(f)) return f;
-  }
-  return {};
+  const auto f = std::filesystem::path(HYBRIDSPH_SOURCE_DIR) / "data" / "reference" / name;
+  return std::filesystem::exists(f) ? f : std::filesystem::path{};
 }
 
 /// Martin & Moyce (1952)'s dam-break surge front, (T, Z) with T = t sqrt(2 g / a) and

@@ -50,7 +50,7 @@ double max_abs_force(const PotentialShape& s) {
 // ---------------------------------------------------------------------------------------
 
 TEST(HybridPotential, ZeroForceDistanceOfFig1) {
-  // METHOD.md point 1 quotes R ~ 0.733 for Fig. 1's values.
+  // docs/paper.md point 1 quotes R ~ 0.733 for Fig. 1's values.
   const double R0 = zero_force_distance(kFig1);
   EXPECT_NEAR(R0, 0.7332, 5e-4);
   EXPECT_GT(bracket_force(R0 * (1 - 1e-9), kFig1), 0.0);
@@ -134,7 +134,7 @@ TEST(HybridPotential, PrintedSignOfEq11AttractsAtCoreOurReadingRepels) {
                          (3.5 * kPi * kPi / (s.zeta * std::pow(R - 0.85 * s.eps, 2)) -
                           4 / std::pow(R - 0.9 * s.eps, 3)) *
                          (s.h - R);
-  EXPECT_GT(printed, 0.0);  // points towards j: attraction at the core (METHOD.md point 3)
+  EXPECT_GT(printed, 0.0);  // points towards j: attraction at the core (docs/paper.md point 3)
   const double ours = -force(R, s) * (+1.0);  // F_i = -force(R) (r_j - r_i)/R
   EXPECT_LT(ours, 0.0);                       // points away from j: repulsion
   EXPECT_NEAR(std::abs(ours), std::abs(printed), 1e-12 * std::abs(printed));
@@ -249,7 +249,10 @@ TEST(HybridLattice, NearestDistancesGiveOneParticlePerDxD) {
     for (Lattice L : kLattices) {
       // Volume of the primitive cell at nearest distance q = nearest_over_dx is dx^D = 1.
       const auto a = primitive_vectors(dim, L);
-      Eigen::MatrixXd M(dim, dim);
+      // The primitive vectors in the leading dim x dim block of a 3 x 3 identity: the same
+      // determinant, computed in closed form (a dynamic matrix's LU trips GCC 12's
+      // -Wmaybe-uninitialized inside Eigen's AVX-512 code).
+      Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
       for (int i = 0; i < dim; ++i)
         for (int c = 0; c < dim; ++c) M(i, c) = a[i][c];
       EXPECT_NEAR(std::abs(M.determinant()) * std::pow(nearest_over_dx(dim, L), dim), 1.0, 1e-14)

@@ -21,7 +21,7 @@ void expect_state_eq(const GasState& a, const GasState& b, double rel) {
 }
 
 TEST(Riemann, SodStarStateMatchesReference) {
-  // Source: /work/shared/reference/README.md, "Sod shock tube, exact star state for the
+  // Source: data/reference/README.md, "Sod shock tube, exact star state for the
   // paper's states" (gamma = 1.4; left (1, 0, 1), right (0.125, 0, 0.1)).
   const StarState s = solve_star(kSodLeft, kSodRight, kGamma);
   EXPECT_NEAR(s.p, 0.30313017805064707, 1e-10 * 0.30313017805064707);

@@ -3,7 +3,7 @@
 //
 // The paper's reading (hybrid.hpp: the pair potential carries the pressure) is a Cauchy elastic
 // solid: a pair force that depends on pair distance only has a shear modulus tied to its bulk
-// modulus (../shared/LIQUID.md; measured in docs/method.md). A liquid needs the bulk part of
+// modulus (measured in docs/method.md, "Liquid readings"). A liquid needs the bulk part of
 // the pressure force to depend on density, or to come from a density constraint. The two
 // readings here keep the rest of the paper:
 //

@@ -69,7 +69,7 @@ double pair_energy(double R, const PotentialShape& shape);
 /// (0.9 eps, infinity); independent of h and alpha. About 0.7332 for Fig. 1's values.
 double zero_force_distance(const PotentialShape& shape);
 
-// --- calibration of the length and force units (METHOD.md points 1, 2, 4) ------------------
+// --- calibration of the length and force units (docs/paper.md points 1, 2, 4) ------------------
 
 /// The rest lattice the calibration makes stress free. Both kinds hold one particle per dx^D.
 ///   Cubic:       1D chain, 2D square, 3D simple cubic; nearest distance dx.
@@ -180,7 +180,7 @@ struct PhysicalScale {
 /// K_phys = F0 l^(1-D) K  =>  F0 = rho0 c0^2 l^(D-1) / K.
 PhysicalScale physical_scale(const Calibration& cal, int dim, double dx, double rho0, double c0);
 
-// --- Algorithm 1: the incompressibility clamp (eqs. 12-15, METHOD.md points 4, 5, 6) ------
+// --- Algorithm 1: the incompressibility clamp (eqs. 12-15, docs/paper.md points 4, 5, 6) ------
 
 /// Which energy the clamp turns into heat.
 enum class HeatModel {

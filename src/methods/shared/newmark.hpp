@@ -11,7 +11,7 @@ namespace hybridsph::hybrid {
 /// average acceleration).
 inline constexpr double kDefaultBeta1 = 1.5;
 
-// --- damped viscosity factor and Newmark step (eqs. 19, 21; METHOD.md points 7, 8) ---------
+// --- damped viscosity factor and Newmark step (eqs. 19, 21; docs/paper.md points 7, 8) ---------
 
 /// Eq. (21): chi = exp(-2 |dv| / (cbrt(h) sqrt(rho_i rho_j) R)), dv = |v_j - v_i|. Evaluated
 /// as printed, in whatever units the caller passes (SI in the solver); the exponent is not
@@ -21,7 +21,7 @@ inline double chi(double dv, double h, double rho_i, double rho_j, double R) {
   return std::exp(-2.0 * std::abs(dv) / (std::cbrt(h) * std::sqrt(rho_i * rho_j) * R));
 }
 
-/// Eq. (19) read with (17)-(18) (METHOD.md point 7):
+/// Eq. (19) read with (17)-(18) (docs/paper.md point 7):
 ///     dr = v dt + dt^2 [ (3 - beta1)/6 a_n + beta1/6 a_{n+1} ],
 /// i.e. Newmark's displacement with beta = beta1 / 6 (beta1 = 1.5: average acceleration;
 /// beta1 = 0: the Taylor step v dt + a_n dt^2 / 2). Works for double and Eigen vectors.
