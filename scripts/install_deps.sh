@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what hybridsph needs on Debian 12, from Debian's packages only. Idempotent: quiet
-# when everything is there. Pass --with-paraview to add pvpython (the XDMF check in the tests).
+# when everything is there. Pass --with-paraview to add pvpython (the XDMF check in the tests) and
+# xvfb-run (xvfb, xauth): Debian 12's pvpython needs an X server to render, even headless.
 set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config git
@@ -10,7 +11,7 @@ packages=(build-essential cmake ninja-build pkg-config git
           python3 python3-numpy python3-h5py)
 for arg in "$@"; do
   case "$arg" in
-    --with-paraview) packages+=(python3-paraview) ;;
+    --with-paraview) packages+=(python3-paraview xvfb xauth) ;;
     --with-plots) packages+=(python3-matplotlib) ;;
     *) echo "install_deps.sh: unknown option $arg" >&2; exit 2 ;;
   esac
