@@ -38,6 +38,25 @@ FIELDS = {
 }
 
 
+def wall_shades(P, dx):
+    """Per 3D wall particle, the RGB grey of the side of the walls' box it is nearest to, among
+    the sides that carry a wall (an open top carries none): floor darker, back lighter."""
+    n = P.shape[0]
+    lo, hi = P.min(axis=0), P.max(axis=0)
+    grey = {0: 0.70, 1: 0.70, 2: 0.55, 3: 0.70, 4: 0.82, 5: 0.82}  # x-, x+, y-, y+, z-, z+
+    best, shade = np.full(n, np.inf), np.full(n, 0.70)
+    for a in range(3):
+        area = float(np.prod([max(hi[b] - lo[b], dx) for b in range(3) if b != a]))
+        for side, ref in ((0, lo[a]), (1, hi[a])):
+            d = np.abs(P[:, a] - ref)
+            if np.count_nonzero(d < 0.5 * dx) < 0.5 * area / dx ** 2:
+                continue  # no wall on this side
+            closer = d < best
+            best[closer] = d[closer]
+            shade[closer] = grey[2 * a + side]
+    return np.repeat(np.round(255 * shade).astype(np.uint8)[:, None], 3, axis=1)
+
+
 def nice_ticks(lo, hi):
     """Round tick values inside (lo, hi), none too close to the range labels at the ends."""
     span = hi - lo
@@ -151,7 +170,7 @@ def main():
 
     # Imported only now: paraview.simple takes a few seconds, and --help should not.
     from paraview import servermanager
-    from paraview.simple import (Calculator, ColorBy, CreateRenderView, Clip, ForceTime, GetColorTransferFunction,
+    from paraview.simple import (Calculator, ColorBy, CreateRenderView, Clip, PVTrivialProducer, ForceTime, GetColorTransferFunction,
                                  Delete, GetScalarBar, Hide, Render, SaveScreenshot, Show, Text,
                                  XDMFReader)
     from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
@@ -214,10 +233,10 @@ def main():
         pass
     view.Background = [1.0, 1.0, 1.0]
 
-    def particles(display, r):
+    def particles(display, r, shaded=True):
         display.SetRepresentationType("Point Gaussian")
         display.GaussianRadius = r
-        display.ShaderPreset = "Plain circle" if dim < 3 else "Sphere"
+        display.ShaderPreset = "Plain circle" if dim < 3 or not shaded else "Sphere"
 
     cx, cy, cz = [(box[2 * a] + box[2 * a + 1]) / 2 for a in range(3)]
     sx, sy, sz = [box[2 * a + 1] - box[2 * a] for a in range(3)]
@@ -239,19 +258,33 @@ def main():
             view.CameraParallelScale = 0.5 * max(sy + 2 * pad + top,
                                                  (sx + 2 * pad) * height / width)
         else:
-            diag = math.sqrt(sx * sx + sy * sy + sz * sz)
+            # From the front (z+), centred in x (both side walls show their inner faces),
+            # looking down at 30 degrees; fitted to the scene's bounds, then closer by 1.2.
             view.CameraParallelProjection = 0
-            view.CameraFocalPoint = [cx, box[2] + 0.3 * sy, cz]
-            view.CameraPosition = [cx + 0.45 * diag, box[2] + 0.9 * diag, cz + 1.3 * diag]
-            view.CameraViewUp = [0.0, 1.0, 0.0]
             view.CameraViewAngle = 30.0
+            view.CameraFocalPoint = [cx, cy, cz]
+            view.CameraPosition = [cx, cy + math.sin(math.pi / 6), cz + math.cos(math.pi / 6)]
+            view.CameraViewUp = [0.0, 1.0, 0.0]
+            view.ResetCamera(box[0], box[1], box[2], box[3], box[4], box[5])
+            view.GetActiveCamera().Dolly(1.2)
 
     view.ViewSize = [ss * width, ss * height]
 
     if walls:
         shown = walls
-        if dim == 3:  # the front wall would hide the fluid
-            shown = Clip(Input=walls)
+        if dim == 3:
+            # Shade each wall by the side it lines, so that the planes read as a tank (flat
+            # discs: sphere shading looks the same from every side).
+            grid = servermanager.Fetch(walls)
+            grid = grid.GetBlock(0) if grid.IsA("vtkMultiBlockDataSet") else grid
+            shade = numpy_to_vtk(wall_shades(vtk_to_numpy(grid.GetPoints().GetData()), dx),
+                                 deep=True)
+            shade.SetName("wall_shade")
+            grid.GetPointData().AddArray(shade)
+            shown = PVTrivialProducer()
+            shown.GetClientSideObject().SetOutput(grid)
+            # The front wall (z+) would hide the fluid.
+            shown = Clip(Input=shown)
             shown.ClipType = "Plane"
             shown.ClipType.Origin = [0.0, 0.0, fluid_box[5] + 0.5 * dx]
             shown.ClipType.Normal = [0.0, 0.0, 1.0]
@@ -261,9 +294,13 @@ def main():
             except AttributeError:
                 pass
         wd = Show(shown, view)
-        particles(wd, radius)
-        ColorBy(wd, None)
-        wd.AmbientColor = wd.DiffuseColor = [0.6, 0.6, 0.6]
+        particles(wd, radius, shaded=False)
+        if dim == 3:
+            ColorBy(wd, ("POINTS", "wall_shade"))
+            wd.MapScalars = 0
+        else:
+            ColorBy(wd, None)
+            wd.AmbientColor = wd.DiffuseColor = [0.6, 0.6, 0.6]
 
     out_dir = args.out or os.path.join(run, "views")
     os.makedirs(out_dir, exist_ok=True)
@@ -326,7 +363,7 @@ def main():
                 bar.ComponentTitle = ""
                 bar.Orientation = "Horizontal"
                 bar.WindowLocation = "Any Location"
-                bar.Position = [0.38, 0.62] if dim < 3 else [0.50, 0.80]
+                bar.Position = [0.38, 0.62] if dim < 3 else [0.52, 0.04]
                 bar.ScalarBarLength = 0.5 if dim < 3 else 0.45
                 bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]
                 bar.TitleFontSize = bar.LabelFontSize = 2 * 15
