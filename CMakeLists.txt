@@ -71,6 +71,53 @@ target_link_libraries(hybridsph_core
 add_executable(hybridsph src/main.cpp)
 target_link_libraries(hybridsph PRIVATE hybridsph_core CLI11::CLI11 hybridsph_warnings)
 
+# --- what --version prints: the commit and the build's flavour ----------------------------
+# The commit (git describe --always, "-dirty" when tracked files differ from it; "unknown"
+# outside a git checkout) is read at every build, not only at configure time, into a header
+# rewritten only when it changes: a rebuild after a new commit recompiles main.cpp alone. The
+# status is read without taking the index lock (--no-optional-locks), which `git describe
+# --dirty` takes, so a build never gets in the way of a git command in the same tree.
+find_package(Git QUIET)
+set(HYBRIDSPH_GENERATED ${PROJECT_BINARY_DIR}/generated)
+file(WRITE ${HYBRIDSPH_GENERATED}/write_commit.cmake [=[
+set(commit unknown)
+if(GIT_EXECUTABLE)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always
+                  WORKING_DIRECTORY ${SOURCE_DIR} RESULT_VARIABLE status OUTPUT_VARIABLE out
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(status EQUAL 0 AND out)
+    set(commit ${out})
+    execute_process(COMMAND ${GIT_EXECUTABLE} --no-optional-locks status --porcelain
+                            --untracked-files=no
+                    WORKING_DIRECTORY ${SOURCE_DIR} OUTPUT_VARIABLE changes ERROR_QUIET)
+    if(changes)
+      string(APPEND commit -dirty)
+    endif()
+  endif()
+endif()
+set(text "#define HYBRIDSPH_COMMIT \"${commit}\"\n")
+set(old "")
+if(EXISTS ${HEADER})
+  file(READ ${HEADER} old)
+endif()
+if(NOT old STREQUAL text)
+  file(WRITE ${HEADER} "${text}")
+endif()
+]=])
+add_custom_target(hybridsph_commit
+  COMMAND ${CMAKE_COMMAND} -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DHEADER=${HYBRIDSPH_GENERATED}/hybridsph_commit.hpp -P ${HYBRIDSPH_GENERATED}/write_commit.cmake
+  BYPRODUCTS ${HYBRIDSPH_GENERATED}/hybridsph_commit.hpp
+  COMMENT "Reading the commit for --version" VERBATIM)
+add_dependencies(hybridsph hybridsph_commit)
+target_include_directories(hybridsph PRIVATE ${HYBRIDSPH_GENERATED})
+# The flavour, from the options above: native or portable code, the build type, the pair cache.
+set(HYBRIDSPH_FLAVOUR "$<IF:$<BOOL:${HYBRIDSPH_NATIVE}>,native (-march=native),portable>")
+string(APPEND HYBRIDSPH_FLAVOUR ", $<IF:$<BOOL:$<CONFIG>>,$<CONFIG>,no build type>")
+string(APPEND HYBRIDSPH_FLAVOUR ", pair cache $<IF:$<BOOL:${HYBRIDSPH_PAIR_DOUBLE}>,double,float>")
+string(APPEND HYBRIDSPH_FLAVOUR "$<$<BOOL:${HYBRIDSPH_SANITIZE}>:, sanitizers>")
+target_compile_definitions(hybridsph PRIVATE "HYBRIDSPH_FLAVOUR=\"${HYBRIDSPH_FLAVOUR}\"")
+
 if(HYBRIDSPH_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -616,6 +616,26 @@ void read_effects(const Value& v, Case& c) {
   }
 }
 
+/// A viscosity that is given but not applied. Only effects.viscosity builds a viscosity (an
+/// effect the case does not name costs nothing), so a material viscosity without it leaves the
+/// fluid inviscid; and the laminar model of a material without viscosity adds nothing.
+std::optional<std::string> unused_viscosity_warning(const Case& c) {
+  using Model = Effects::Viscosity::Model;
+  if (c.material.viscosity > 0 && !c.effects.viscosity)
+    return c.warning(
+        "material.viscosity",
+        number_text(c.material.viscosity) +
+            " m^2/s is not applied: the case names no effects.viscosity, so the fluid is inviscid",
+        "add effects: {viscosity: {model: laminar}} for this viscosity alone, or {model: damped} "
+        "for it plus the artificial one (docs/case-file.md, effects)");
+  if (c.effects.viscosity && c.effects.viscosity->model == Model::Laminar &&
+      c.material.viscosity == 0)
+    return c.warning("effects.viscosity",
+                     "model laminar with material.viscosity 0 adds no viscosity",
+                     "set material.viscosity (kinematic, m^2/s)");
+  return std::nullopt;
+}
+
 Case read_case(const YAML::Node& root, Reader& reader) {
   Case c;
   c.source = reader.source();
@@ -749,6 +769,7 @@ Case read_case(const YAML::Node& root, Reader& reader) {
   }
   c.warnings = reader.take_warnings();
   c.source_locations = reader.take_locations();
+  if (auto w = unused_viscosity_warning(c)) c.warnings.push_back(*w);
   return c;
 }
 

@@ -1,5 +1,4 @@
-// hybridsph CASE.yaml [--output DIR] [--set key.path=value ...] [--validate] [--version] [--help]
-// hybridsph --restart DIR/checkpoint_NNNNN.h5
+// hybridsph CASE.yaml [options]; hybridsph --restart DIR/checkpoint_NNNNN.h5 [options] (kUsage)
 #include "hybridsph/case.hpp"
 #include "hybridsph/io/snapshot.hpp"
 #include "hybridsph/scene.hpp"
@@ -7,6 +6,8 @@
 
 #include <fmt/format.h>
 #include <mpi.h>
+
+#include "hybridsph_commit.hpp"  // HYBRIDSPH_COMMIT, written at build time (CMakeLists.txt)
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -18,13 +19,18 @@
 
 namespace {
 
+// Every option CLI11 registers in parse_args() is in the synopsis and described below it
+// (tests/cli/check_command_line.py compares them).
 constexpr const char* kUsage =
     "usage: hybridsph CASE.yaml [--output DIR] [--set key.path=value ...] [--validate]\n"
-    "                 [--version] [--help]\n"
-    "       hybridsph --restart DIR/checkpoint_NNNNN.h5 [--checkpoint-every-wall SECONDS]\n"
+    "                 [--overwrite] [--quiet] [--max-memory GB] [--skin FRACTION]\n"
+    "                 [--list-reuse relative|verlet] [--checkpoint-every-wall SECONDS]\n"
+    "       hybridsph --restart DIR/checkpoint_NNNNN.h5 [--quiet] [--max-memory GB]\n"
+    "                 [--checkpoint-every-wall SECONDS]\n"
+    "       hybridsph --version | --help\n"
     "\n"
     "Runs an SPH simulation described by a case file (see docs/case-file.md).\n"
-    "  --output DIR        where snapshots, series.xmf and summary.json go (default out/NAME)\n"
+    "  -o, --output DIR    where snapshots, series.xmf and summary.json go (default out/NAME)\n"
     "  --set key=value     overrides one case entry, e.g. --set time.end=0.5 --set "
     "method.type=hybrid\n"
     "  --validate          checks the case and prints what it resolves to, without running\n"
@@ -36,8 +42,9 @@ constexpr const char* kUsage =
     "                      case's output.checkpoint_interval: every so much simulated time;\n"
     "                      SIGTERM or SIGUSR1: one at the end of the step, then exit 4)\n"
     "  --restart FILE      continues the run of a checkpoint, on any number of ranks, in its\n"
-    "                      folder (the case is the checkpoint's: no case file, --set or\n"
-    "                      --output); the result is bitwise the uninterrupted run's\n"
+    "                      folder (the case, the skin and the list reuse are the checkpoint's:\n"
+    "                      no case file, --set, --output, --skin or --list-reuse); the result\n"
+    "                      is bitwise the uninterrupted run's\n"
     "  --quiet             no progress lines\n"
     "  --skin FRACTION     Verlet skin of the neighbour lists, in units of the support radius\n"
     "                      (default 0.2; 0 rebuilds them every step)\n"
@@ -45,12 +52,18 @@ constexpr const char* kUsage =
     "                      when the lists are kept: while neighbouring cells' particles have\n"
     "                      moved apart by at most the skin (relative, the default), or only\n"
     "                      while no particle has moved more than half of it (verlet)\n"
-    "  --version           prints the version\n"
-    "  --help              prints this text\n"
+    "  --version           prints the version, the commit it was built from and the build's\n"
+    "                      flavour (native or portable code, build type, pair cache)\n"
+    "  -h, --help          prints this text\n"
     "Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
     "folder, 3 the watchdog stopped the run (it diverged, or fluid left the domain under\n"
     "escape: stop; summary.json says why), 4 stopped\n"
-    "by SIGTERM or SIGUSR1 after writing a checkpoint (hybridsph --restart continues it).\n";
+    "by SIGTERM or SIGUSR1 after writing a checkpoint (hybridsph --restart continues it).\n"
+    "Under mpirun, which exits 1 on SIGTERM whatever the ranks return, DIR/summary.json's\n"
+    "\"status\": \"interrupted\" says that the run stopped at a checkpoint.\n";
+
+constexpr const char* kVersion =
+    "hybridsph " HYBRIDSPH_VERSION ", commit " HYBRIDSPH_COMMIT ", build " HYBRIDSPH_FLAVOUR "\n";
 
 struct Args {
   std::string case_file, output, restart;
@@ -196,6 +209,9 @@ Args parse_args(int argc, char** argv) {
       throw std::invalid_argument(
           "--restart continues the checkpoint's case in its folder: no --set, --output or "
           "--overwrite");
+    if (a.skin >= 0.0 || !a.list_reuse.empty())
+      throw std::invalid_argument(
+          "--restart keeps the checkpoint's neighbour lists: no --skin or --list-reuse");
   }
   if (!a.help && !a.version && a.case_file.empty() && a.restart.empty())
     throw std::invalid_argument("no case file given");
@@ -210,6 +226,7 @@ void print_resolved(const hybridsph::Case& c, int ranks, double memory_bound) {
              c.dimension, c.method.type, hybridsph::to_string(c.kernel.kind), r.support,
              c.kernel.support);
   fmt::print("  particles: {} fluid ({:.6g} kg), {} wall\n", r.n_fluid, r.fluid_mass, r.n_wall);
+  for (const auto& cut : r.obstacle_cuts) fmt::print("  {}\n", hybridsph::describe(cut));
   fmt::print("  expected neighbours (interior, rest lattice): {:.0f}\n", r.expected_neighbours);
   fmt::print("  reference speed {:.4g} m/s, speed of sound {:.4g} m/s\n", r.v_ref, r.c0);
   if (r.cfl)
@@ -234,7 +251,7 @@ int main(int argc, char** argv) {
   try {
     const Args args = parse_args(argc, argv);
     if (args.help || args.version) {
-      if (rank == 0) fmt::print("{}", args.help ? kUsage : "hybridsph " HYBRIDSPH_VERSION "\n");
+      if (rank == 0) fmt::print("{}", args.help ? kUsage : kVersion);
     } else {
       // Every rank reads and checks the case: they reach the same verdict, and rank 0 alone
       // speaks. Nothing is written before the case is known to be good.

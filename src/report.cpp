@@ -116,6 +116,15 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
   j["ranks"] = r.ranks;
   j["decomposition"] = r.decomposition;
   j["particles"] = {{"fluid", r.n_fluid}, {"wall", r.n_wall}};
+  // The scene as built: the fluid each obstacle took from each fluid block it overlaps.
+  Json cuts = Json::array();
+  for (const auto& cut : r.resolved.obstacle_cuts)
+    cuts.push_back({{"obstacle", cut.obstacle},
+                    {"fluid_block", cut.block},
+                    {"removed", cut.removed},
+                    {"of", cut.sites},
+                    {"share", cut.share()}});
+  j["scene"] = {{"fluid_removed_by_obstacles", cuts}};
   // Fluid removed outside the domain (README, "Fluid that leaves the domain is removed");
   // particles.fluid counts the rest.
   j["removed"] = {{"fluid", r.n_fluid_removed},
@@ -124,6 +133,8 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
                   {"energy", out.total()}};
   j["steps"] = r.steps;
   j["time"] = r.time;
+  // wall_seconds and particle_steps_per_second are this job's; a restart says where it began.
+  if (r.restarted) j["restarted_from"] = {{"step", r.start_step}, {"time", r.start_time}};
   j["wall_seconds"] = r.wall_seconds;
   j["particle_steps_per_second"] = r.particle_steps_per_second;
   j["snapshots"] = r.snapshots;
@@ -192,8 +203,13 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
 }
 
 void print_report(std::FILE* out, const RunReport& r) {
-  fmt::print(out, "\nsummary: {} steps to t = {:.4g} s in {:.2f} s wall, {:.3g} particle-steps/s\n",
-             r.steps, r.time, r.wall_seconds, r.particle_steps_per_second);
+  const std::string restarted = r.restarted
+                                    ? fmt::format(" ({} of them in this job, from t = {:.4g} s)",
+                                                  r.steps - r.start_step, r.start_time)
+                                    : "";
+  fmt::print(out,
+             "\nsummary: {} steps to t = {:.4g} s{} in {:.2f} s wall, {:.3g} particle-steps/s\n",
+             r.steps, r.time, restarted, r.wall_seconds, r.particle_steps_per_second);
   fmt::print(out, "  {:<24} {:>10} {:>10} {:>7}\n", "section", "max [s]", "mean [s]", "share");
   for (std::size_t k = 0; k < r.timer_names.size(); ++k)
     fmt::print(out, "  {:<24} {:10.3f} {:10.3f} {:6.1f}%\n", r.timer_names[k], r.timer_max[k],

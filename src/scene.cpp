@@ -216,8 +216,23 @@ struct Hydrostatic {
 
 }  // namespace
 
-void generate_scene(const Case& c, const std::function<void(const SeedParticle&)>& emit) {
+std::string describe(const ObstacleCut& cut) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "obstacles[%zu] took %lld of the %lld particles of fluid[%zu] (%.3g %%)",
+                cut.obstacle, static_cast<long long>(cut.removed),
+                static_cast<long long>(cut.sites), cut.block, 100.0 * cut.share());
+  return buf;
+}
+
+void generate_scene(const Case& c, const std::function<void(const SeedParticle&)>& emit,
+                    std::vector<ObstacleCut>* cuts) {
   const int dim = c.dimension;
+  // taken[o][b]: the sites of block b that obstacle o took; sites[b]: block b's sites without
+  // any obstacle.
+  std::vector<std::vector<std::int64_t>> taken(c.obstacles.size(),
+                                               std::vector<std::int64_t>(c.fluid.size(), 0));
+  std::vector<std::int64_t> sites(c.fluid.size(), 0);
   // The summation density of the rest lattice is rho * dx^D * sum W, which differs from rho by
   // up to a few per cent: masses are set so that the interior of a block at rest has exactly
   // its density (unless the case gives the mass).
@@ -277,11 +292,19 @@ void generate_scene(const Case& c, const std::function<void(const SeedParticle&)
       for (std::size_t e = 0; e < b; ++e)  // claimed by an earlier block of this lattice
         if (shapes[e] && c.fluid[e].dx.value_or(c.dx) == dx && shapes[e]->distance(x) <= tol)
           return;
-      for (const auto& o : c.obstacles)
-        if (o.shape->distance(x) < L.inset - tol) return;
+      ++sites[b];
+      for (std::size_t o = 0; o < c.obstacles.size(); ++o)
+        if (c.obstacles[o].shape->distance(x) < L.inset - tol) {
+          ++taken[o][b];
+          return;
+        }
       seed(x, block.velocity);
     });
   }
+  if (cuts)
+    for (std::size_t o = 0; o < c.obstacles.size(); ++o)
+      for (std::size_t b = 0; b < c.fluid.size(); ++b)
+        if (taken[o][b] > 0) cuts->push_back(ObstacleCut{o, b, taken[o][b], sites[b]});
   if (!c.walls.any()) return;
   // Boundary particles: the fluid's lattice continued over the box grown by `layers` (rounded
   // up to whole lattice cells, so that a block filling the box from its low corner continues
@@ -387,14 +410,17 @@ Resolved resolve_numbers(const Case& c) {
 
 Resolved resolve(const Case& c) {
   Resolved r = resolve_numbers(c);
-  generate_scene(c, [&](const SeedParticle& s) {
-    if (s.kind == Kind::Fluid) {
-      ++r.n_fluid;
-      r.fluid_mass += s.mass;
-    } else {
-      ++r.n_wall;
-    }
-  });
+  generate_scene(
+      c,
+      [&](const SeedParticle& s) {
+        if (s.kind == Kind::Fluid) {
+          ++r.n_fluid;
+          r.fluid_mass += s.mass;
+        } else {
+          ++r.n_wall;
+        }
+      },
+      &r.obstacle_cuts);
   return r;
 }
 

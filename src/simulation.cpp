@@ -293,6 +293,9 @@ class Simulation {
 
     if (options_.progress) print_header();
     const double wall0 = MPI_Wtime();
+    // This job's rate and ETA count its own steps: a restart's start from the checkpoint's.
+    job_start_step_ = state_.step;
+    job_start_time_ = state_.time;
     MPI_Pcontrol(1);  // a profiling library counts the step loop only (scripts/mpi_profile.c)
     double last_checkpoint_wall = wall0;
     double last_progress = wall0;
@@ -1735,17 +1738,21 @@ class Simulation {
         static_cast<long long>(resolved_.n_fluid), static_cast<long long>(resolved_.n_wall),
         resolved_.support, resolved_.expected_neighbours, resolved_.c0, resolved_.cfl ? "~" : "",
         resolved_.dt);
+    for (const auto& cut : resolved_.obstacle_cuts) std::printf("  %s\n", describe(cut).c_str());
     std::printf("  phases:");
     for (const auto& phase : phases_) std::printf(" %s", phase->name().c_str());
     std::printf("\n  output: %s\n", options_.output_dir.string().c_str());
     std::fflush(stdout);
   }
 
+  /// `elapsed`: this job's wall time; its rate and ETA are those of the steps since its start
+  /// (job_start_step_, job_start_time_), which a restart does not take at t = 0.
   void print_progress(std::int64_t step, double time, double dt, double elapsed) const {
     const double t_end = case_.time.end;
-    const double eta = time > 0 ? elapsed * (t_end - time) / time : 0.0;
+    const double done = time - job_start_time_;
+    const double eta = done > 0 ? elapsed * (t_end - time) / done : 0.0;
     const double rate = static_cast<double>(resolved_.n_fluid + resolved_.n_wall) *
-                        static_cast<double>(step) / elapsed;
+                        static_cast<double>(step - job_start_step_) / elapsed;
     std::printf("  step %8lld  t %.4f / %.4f s  dt %.3e  ETA %6.1f s  %.3g particle-steps/s\n",
                 static_cast<long long>(step), time, t_end, dt, eta, rate);
     std::fflush(stdout);
@@ -1760,6 +1767,9 @@ class Simulation {
     r.ranks = nranks_;
     r.steps = steps;
     r.time = time;
+    r.restarted = !options_.restart.empty();
+    r.start_step = job_start_step_;
+    r.start_time = job_start_time_;
     r.wall_seconds = wall;
     r.n_fluid = resolved_.n_fluid;  // at the end: removed fluid is not counted
     r.n_fluid_removed = state_.removed;
@@ -1767,7 +1777,7 @@ class Simulation {
     r.n_wall = resolved_.n_wall;
     r.particle_steps_per_second =
         wall > 0 ? static_cast<double>(resolved_.n_fluid + state_.removed + resolved_.n_wall) *
-                       static_cast<double>(steps) / wall
+                       static_cast<double>(steps - job_start_step_) / wall
                  : 0;
     r.decomposition = decomposition_.description();
     for (const auto& phase : phases_) r.phases.push_back(phase->name());
@@ -1843,6 +1853,8 @@ class Simulation {
   std::int64_t next_balance_ = kBalanceInterval, next_sort_ = 0;
   std::vector<Vec<D>> restart_build_;        ///< a restart's list build positions (first step only)
   std::int64_t restart_step_ = -1;           ///< a restart's first step (Verlet lists), else -1
+  std::int64_t job_start_step_ = 0;          ///< the step this job started at (run())
+  double job_start_time_ = 0.0;              ///< and its time
   std::string case_yaml_;                    ///< the case as given: stored in checkpoints
   std::vector<std::string> case_overrides_;  ///< its --set overrides
 };

@@ -65,7 +65,13 @@ struct RunReport {
   /// the mass, momentum and energy they carried (mass, momentum, kinetic, gravity, heat).
   std::int64_t n_fluid_removed = 0;
   Diagnostics removed{};
-  double time = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
+  double time = 0.0, wall_seconds = 0.0;
+  /// This job's: its steps (steps - start_step) times the particles over its wall time.
+  double particle_steps_per_second = 0.0;
+  /// Where this job started: a restart at its checkpoint's step and time, else at 0.
+  bool restarted = false;
+  std::int64_t start_step = 0;
+  double start_time = 0.0;
   std::vector<std::string> phases;
   // Per-section seconds on this rank; write_summary() reduces them over ranks.
   std::vector<std::string> timer_names;

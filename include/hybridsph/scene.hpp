@@ -13,6 +13,19 @@
 
 namespace hybridsph {
 
+/// The fluid particles an obstacle took from a fluid block: no fluid is placed inside an
+/// obstacle nor within `nearest - dx/2` of its surface (a site inside several obstacles counts
+/// for the first).
+struct ObstacleCut {
+  std::size_t obstacle = 0, block = 0;  ///< indices of obstacles[] and fluid[]
+  std::int64_t removed = 0;             ///< the block's particles the obstacle took
+  std::int64_t sites = 0;               ///< the block's particles without any obstacle
+  double share() const { return sites > 0 ? static_cast<double>(removed) / sites : 0.0; }
+};
+
+/// "obstacles[1] took 152 of the 1800 particles of fluid[0] (8.44 %)".
+std::string describe(const ObstacleCut& cut);
+
 /// What a case resolves to before any particle moves (printed by --validate, stored in the
 /// summary).
 struct Resolved {
@@ -35,6 +48,8 @@ struct Resolved {
   double dt_max = std::numeric_limits<double>::infinity();
   bool cfl = false;
   double fluid_mass = 0.0;
+  /// Each obstacle and fluid block that overlap, in the order of obstacles then blocks.
+  std::vector<ObstacleCut> obstacle_cuts;
 };
 
 Resolved resolve(const Case& c);
@@ -68,8 +83,10 @@ struct SeedParticle {
   Kind kind;
 };
 
-/// Calls `emit` for every particle of the scene, fluid first, in a fixed order.
-void generate_scene(const Case& c, const std::function<void(const SeedParticle&)>& emit);
+/// Calls `emit` for every particle of the scene, fluid first, in a fixed order; `cuts`, if
+/// given, receives the fluid the obstacles took (ObstacleCut, those that took any).
+void generate_scene(const Case& c, const std::function<void(const SeedParticle&)>& emit,
+                    std::vector<ObstacleCut>* cuts = nullptr);
 
 /// Wall thickness in lattice layers: the case's `walls.layers`, or else the fewest that give a
 /// particle at the wall face a full support. The layers' sites lie at (l - 1/2) dx behind the

@@ -16,10 +16,12 @@ add_test(NAME cli_run_failures
 set_tests_properties(cli_run_failures PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                                  PROCESSORS 2 TIMEOUT 600)
 
-# The command line itself: messages, exit statuses and the --help text (check_command_line.py).
+# The command line itself: messages, exit statuses, the --help text (every option main.cpp
+# registers, no other) and --version (HEAD's commit, the flavour). See check_command_line.py.
 add_test(NAME cli_command_line
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_command_line.py
-                 --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml)
+                 --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml
+                 --source-dir ${HYBRIDSPH_SOURCE_DIR} --native ${HYBRIDSPH_NATIVE})
 set_tests_properties(cli_command_line PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                                  TIMEOUT 300)
 
@@ -40,3 +42,13 @@ add_test(NAME cli_cases
                  -- ${HYBRIDSPH_MPIEXEC})
 set_tests_properties(cli_cases PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                           PROCESSORS 2 TIMEOUT 600)
+
+# What a run says about a case that does not do what it seems to: a material viscosity without
+# effects.viscosity (one warning, in --validate and at start-up), the fluid an obstacle takes
+# from a fluid block (--validate, the header, summary.json). See check_reports.py.
+add_test(NAME cli_reports
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_reports.py
+                 --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml
+                 --ranks 2 -- ${HYBRIDSPH_MPIEXEC})
+set_tests_properties(cli_reports PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
+                                            PROCESSORS 2 TIMEOUT 300)

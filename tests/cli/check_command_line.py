@@ -7,12 +7,18 @@ The first mistake in command-line order is the one reported. MESSAGE is one of:
   no case file given / unknown option 'X' / more than one case file ('A', 'B') /
   --output needs a value / --set needs a value / --set 'X': expected key.path=value
 
-Usage: check_command_line.py --binary PATH --case GOOD.yaml. Runs the binary as a singleton
-MPI job in an empty scratch directory (nothing may be written there). Standard library only.
+The --help text names every option src/main.cpp registers with CLI11, in its synopsis and in
+its list, and no other; --version names the commit of the source tree (git describe, when it is
+a git checkout) and the build's flavour.
+
+Usage: check_command_line.py --binary PATH --case GOOD.yaml --source-dir DIR [--native ON|OFF].
+Runs the binary as a singleton MPI job in an empty scratch directory (nothing may be written
+there). Standard library only.
 """
 
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -21,10 +27,79 @@ import tempfile
 ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
 
 
+def registered_options(main_cpp):
+    """The option names CLI11 is given in main.cpp: add_option("-o,--output", ...) -> -o, --output."""
+    with open(main_cpp, encoding="utf-8") as f:
+        source = f.read()
+    names = set()
+    for spec in re.findall(r'add_(?:option|flag)\(\s*"([^"]+)"', source):
+        names.update(spec.split(","))
+    return names
+
+
+def help_options(usage):
+    """The option names of the --help text: those of its synopsis (up to the first empty line)
+    and those its list describes (lines "  --name ..." or "  -x, --name ...")."""
+    synopsis, _, rest = usage.partition("\n\n")
+    in_synopsis = set(re.findall(r"(?<![\w-])(--?[a-z][a-z-]*)", synopsis))
+    described = set()
+    for line in rest.splitlines():
+        m = re.match(r"  (-[a-z], )?(--[a-z][a-z-]*)", line)
+        if m:
+            described.add(m.group(2))
+            if m.group(1):
+                described.add(m.group(1)[:2])
+    return in_synopsis, described
+
+
+def check_options_documented(usage, main_cpp, failures):
+    registered = registered_options(main_cpp)
+    if not registered:
+        failures.append(f"no add_option/add_flag found in {main_cpp}")
+        return
+    in_synopsis, described = help_options(usage)
+    for name in sorted(registered):
+        if name.startswith("--") and name not in in_synopsis:
+            failures.append(f"the --help synopsis lacks {name}")
+        if name not in described:
+            failures.append(f"the --help list does not describe {name}")
+    for name in sorted((in_synopsis | described) - registered):
+        failures.append(f"--help names {name}, which main.cpp does not register")
+
+
+def check_version(out, source_dir, native, failures):
+    """One line: the version, the commit (that of HEAD when the source is a git checkout) and
+    the flavour (native or portable, as the build was configured)."""
+    m = re.fullmatch(r"hybridsph (\S+), commit (\S+), build (.+)\n", out)
+    if not m:
+        failures.append(f"--version: {out!r} is not 'hybridsph VERSION, commit C, build FLAVOUR'")
+        return
+    commit, flavour = m.group(2), m.group(3)
+    try:
+        head = subprocess.run(["git", "-C", source_dir, "rev-parse", "HEAD"], capture_output=True,
+                              text=True, timeout=30)
+    except OSError:
+        head = None
+    if head is not None and head.returncode == 0:
+        short = re.search(r"(?:^|-g)([0-9a-f]{7,40})(?:-dirty)?$", commit)
+        if not short or not head.stdout.strip().startswith(short.group(1)):
+            failures.append(f"--version: commit {commit!r} is not HEAD {head.stdout.strip()} "
+                            "(rebuild after a commit?)")
+    elif commit != "unknown":
+        failures.append(f"--version: commit {commit!r} outside a git checkout, expected unknown")
+    word = {"ON": "native", "OFF": "portable"}.get(native.upper())
+    if not flavour.startswith(("native", "portable")) or (word and not flavour.startswith(word)):
+        failures.append(f"--version: flavour {flavour!r}, expected it to start with {word}")
+    if "pair cache float" not in flavour and "pair cache double" not in flavour:
+        failures.append(f"--version: flavour {flavour!r} does not name the pair cache's type")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--binary", required=True)
     parser.add_argument("--case", required=True, help="a valid case file")
+    parser.add_argument("--source-dir", required=True, help="the source tree (src/main.cpp)")
+    parser.add_argument("--native", default="", help="HYBRIDSPH_NATIVE of the build (ON/OFF)")
     args = parser.parse_args()
     binary, good = os.path.abspath(args.binary), os.path.abspath(args.case)
     scratch = tempfile.mkdtemp(prefix="hybridsph_cmdline_")
@@ -38,12 +113,12 @@ def main():
     status, usage, err = run("--help")
     if status != 0 or err or not usage.startswith("usage: hybridsph CASE.yaml"):
         failures.append(f"--help: status {status}, stdout {usage!r}, stderr {err!r}")
-    for option in ("--output DIR", "--set key=value", "--validate", "--overwrite",
-                   "--max-memory GB", "--checkpoint-every-wall SECONDS\n", "--restart FILE",
-                   "--list-reuse relative|verlet\n",
-                   "--quiet", "--version", "--help"):
+    check_options_documented(usage, os.path.join(args.source_dir, "src", "main.cpp"), failures)
+    for option in ("-o, --output DIR", "--set key=value", "--max-memory GB", "--skin FRACTION",
+                   "--checkpoint-every-wall SECONDS\n", "--restart FILE",
+                   "--list-reuse relative|verlet\n", "-h, --help"):
         if f"\n  {option}" + ("" if option.endswith("\n") else " ") not in usage:
-            failures.append(f"--help does not describe {option}")
+            failures.append(f"--help does not describe {option} with its value")
     if ("Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
             "folder, 3 the watchdog stopped the run (it diverged, or fluid left the domain under\n"
             "escape: stop" not in usage or
@@ -52,8 +127,9 @@ def main():
     if run("-h")[1] != usage:
         failures.append("-h differs from --help")
     status, out, err = run("--version")
-    if status != 0 or not out.startswith("hybridsph ") or len(out.splitlines()) != 1:
-        failures.append(f"--version: status {status}, stdout {out!r}")
+    if status != 0 or err:
+        failures.append(f"--version: status {status}, stderr {err!r}")
+    check_version(out, args.source_dir, args.native, failures)
 
     mistakes = [
         ([], "no case file given"),
@@ -90,6 +166,10 @@ def main():
         (["--restart", "x.h5", "--set", "time.end=1"],
          "--restart continues the checkpoint's case in its folder: no --set, --output or "
          "--overwrite"),
+        (["--restart", "x.h5", "--skin", "0.3"],
+         "--restart keeps the checkpoint's neighbour lists: no --skin or --list-reuse"),
+        (["--restart", "x.h5", "--list-reuse", "verlet"],
+         "--restart keeps the checkpoint's neighbour lists: no --skin or --list-reuse"),
     ]
     for argv, message in mistakes:
         status, out, err = run(*argv)
