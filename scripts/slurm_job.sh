@@ -2,10 +2,17 @@
 # A Slurm job that runs a case, checkpoints before the wall-time limit and resubmits itself
 # until the run completes (docs/scaling.md). Submit from the repository root:
 #   sbatch scripts/slurm_job.sh cases/dam_break_3d.yaml out/dam_break_3d
-# Interface used (issue 9 item 4): SIGUSR1 or SIGTERM makes hybridsph write
-# DIR/checkpoint_NNNNN.h5 and exit with status 4; `hybridsph --restart DIR/checkpoint_NNNNN.h5`
-# continues from it. Slurm sends USR1 to every task 10 minutes before the limit (--signal);
-# that must exceed the time to write one checkpoint (memory per rank / file-system bandwidth).
+# SIGUSR1 or SIGTERM makes hybridsph write DIR/checkpoint_NNNNN.h5, set "status": "interrupted"
+# in DIR/summary.json and exit with status 4; `hybridsph --restart DIR/checkpoint_NNNNN.h5`
+# continues from it. The job resubmits on that status in summary.json, not on the exit status:
+# a launcher need not pass 4 on (Open MPI's mpirun exits 1 on SIGTERM whatever the ranks return;
+# srun and mpirun on SIGUSR1 give 4). Slurm sends USR1 to every task 10 minutes before the limit
+# (--signal); that must exceed the time to write one checkpoint (memory per rank / file-system
+# bandwidth). Under mpirun instead of srun, SIGTERM reaches the ranks odls_base_sigkill_timeout
+# seconds (default 1) after mpirun gets it, and SIGKILL as long again later: a step and its
+# checkpoint longer than that are lost (mpirun --mca odls_base_sigkill_timeout 60 gives them
+# a minute); SIGUSR1 is forwarded at once and never followed by SIGKILL.
+# For a test without Slurm: SRUN and SBATCH name the commands that launch and resubmit.
 #SBATCH --job-name=hybridsph
 #SBATCH --nodes=4
 #SBATCH --ntasks-per-node=64
@@ -32,20 +39,32 @@ else
 fi
 # Also checkpoint every 2 h of wall time (--checkpoint-every-wall), so that a node failure
 # loses at most that much.
-srun --kill-on-bad-exit=1 "$BIN" "${args[@]}" --quiet --checkpoint-every-wall 7200
+started=$(mktemp)  # a summary.json older than this is an earlier job's
+${SRUN:-srun --kill-on-bad-exit=1} "$BIN" "${args[@]}" --quiet --checkpoint-every-wall 7200
 status=$?
-case $status in
-  0) echo "$(date -u) completed" ;;
-  4)
+summary=""
+if [ "$OUT/summary.json" -nt "$started" ]; then
+  summary=$(grep -o '"status": *"[a-z]*"' "$OUT/summary.json" | head -n 1 | sed 's/.*: *"\(.*\)"/\1/')
+fi
+rm -f "$started"
+case $summary in
+  completed) echo "$(date -u) completed" ;;
+  interrupted)
     if [ "$SUBMITS" -ge "$MAX_RESUBMITS" ]; then
       echo "checkpointed, but $SUBMITS resubmissions already: stopping" >&2
       exit 4
     fi
-    echo "$(date -u) checkpointed before the time limit: resubmitting"
+    echo "$(date -u) checkpointed before the time limit (exit status $status): resubmitting"
     SUBMITS=$((SUBMITS + 1)) MAX_RESUBMITS=$MAX_RESUBMITS \
-      sbatch --export=ALL --job-name="$SLURM_JOB_NAME" \
+      ${SBATCH:-sbatch} --export=ALL --job-name="$SLURM_JOB_NAME" \
       "$SLURM_SUBMIT_DIR/scripts/slurm_job.sh" "$CASE" "$OUT"
     ;;
-  3) echo "the run diverged (summary.json says why): not resubmitted" >&2; exit 3 ;;
-  *) echo "hybridsph failed with status $status: not resubmitted" >&2; exit "$status" ;;
+  diverged | escaped)
+    echo "the run $summary (summary.json says why): not resubmitted" >&2
+    exit 3
+    ;;
+  *)
+    echo "hybridsph failed with status $status, no summary.json of this job: not resubmitted" >&2
+    exit $((status == 0 ? 1 : status))
+    ;;
 esac

@@ -26,11 +26,14 @@ set_tests_properties(cli_command_line PROPERTIES LABELS cli ENVIRONMENT "${HYBRI
                                                  TIMEOUT 300)
 
 # Checkpoint and restart as a cluster job meets them: SIGTERM -> checkpoint, exit 4; --restart
-# on 2 ranks, stopped by SIGUSR1 through mpiexec; a snapshot refused. See check_restart.py.
+# on 2 ranks, stopped by SIGUSR1 through mpiexec, its rate and ETA its own; SIGTERM to mpiexec
+# (exit 1 under Open MPI) -> summary.json "interrupted"; scripts/slurm_job.sh resubmitting on
+# that status; a snapshot refused. See check_restart.py.
 add_test(NAME cli_restart
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.py
                  --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml
-                 --ranks 2 -- ${HYBRIDSPH_MPIEXEC})
+                 --ranks 2 --slurm-script ${HYBRIDSPH_SOURCE_DIR}/scripts/slurm_job.sh
+                 -- ${HYBRIDSPH_MPIEXEC})
 set_tests_properties(cli_restart PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                             PROCESSORS 2 TIMEOUT 300)
 
