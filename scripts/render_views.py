@@ -14,8 +14,9 @@ one colour bar (in the first panel). One colour range per image, so panels compa
 from the 0.5th to the 99.5th percentile of the field over the panels' snapshots (one particle's
 pressure spike does not wash out the rest), or --range FIELD=LO:HI.
 
-2D runs: the x-y plane, parallel projection. 3D runs: a perspective view from the front right
-and above, without the front (z+) wall.
+2D runs: the x-y plane, parallel projection. 3D runs: a perspective view from the front and
+above, without the front (z+) wall, the other walls shaded by the side they line. 1D runs are
+refused (plot them).
 
 Writes PNG_DIR/velocity.png, PNG_DIR/pressure.png, ... (PNG_DIR defaults to OUTPUT_DIR/views;
 a run's folder may hold it: --overwrite removes only the run's own files).
@@ -33,7 +34,7 @@ import numpy as np
 FIELDS = {
     # name in the output: (colour bar title, vector component shown, colour map, scale)
     "velocity": ("velocity magnitude [m/s]", "Magnitude", "Viridis (matplotlib)", 1.0),
-    "pressure": ("pressure [kPa]", None, "Cool to Warm", 1e-3),
+    "pressure": ("pressure [Pa]", None, "Cool to Warm", 1.0),  # in kPa from 10 kPa up
     "density": ("density [kg/m^3]", None, "Cool to Warm", 1.0),
 }
 
@@ -88,7 +89,8 @@ def parse_args():
     ap.add_argument("--panel-width", type=int, default=0,
                     help="width of one panel in pixels (default 360 in 2D, 420 in 3D)")
     ap.add_argument("--range", action="append", default=[], metavar="FIELD=LO:HI",
-                    help="fixed colour range of a field, e.g. --range velocity=0:6")
+                    help="fixed colour range of a field in SI units, e.g. --range velocity=0:6 "
+                         "--range pressure=0:3e4")
     ap.add_argument("--radius", type=float, default=0.0,
                     help="drawn particle radius [m] (default 0.6 times the snapshot's dx: neighbours overlap)")
     return ap.parse_args()
@@ -214,6 +216,9 @@ def main():
                 fluid_box[2 * a] = min(fluid_box[2 * a], b[2 * a])
                 fluid_box[2 * a + 1] = max(fluid_box[2 * a + 1], b[2 * a + 1])
     dim = int(attrs.get("dimension", 3 if box[5] - box[4] > 0 else 2))
+    if dim == 1:
+        die("a 1D run: nothing to see in a picture of a line of particles; plot its fields "
+            "against x instead (the snapshots' fluid/position and fluid/<field> datasets)")
     dx = float(attrs.get("dx", 0.0))
     if dx <= 0:  # without h5py: the fluid's spacing from its first bounding box and count
         fluid.UpdatePipeline(panels[0][0])
@@ -330,9 +335,11 @@ def main():
                     fluid.UpdatePipeline(t)
                     r = fluid.PointData[field].GetRange(-1 if component else 0)
                     lo, hi = min(lo, r[0]), max(hi, r[1])
-            lo, hi = lo * scale, hi * scale
-            if hi <= lo:
-                hi = lo + 1.0
+        if field == "pressure" and max(abs(lo), abs(hi)) >= 1e4:
+            title, scale = "pressure [kPa]", 1e-3
+        lo, hi = lo * scale, hi * scale
+        if hi <= lo:
+            hi = lo + 1.0
         shown_name = field if scale == 1.0 else f"{field}_scaled"
         lut = GetColorTransferFunction(shown_name)
         lut.ApplyPreset(preset, True)
