@@ -20,6 +20,10 @@ refused (plot them).
 
 Writes PNG_DIR/velocity.png, PNG_DIR/pressure.png, ... (PNG_DIR defaults to OUTPUT_DIR/views;
 a run's folder may hold it: --overwrite removes only the run's own files).
+
+Without an X server pvpython 5.11 segfaults at the first render (vtkXRenderWindowInteractor,
+XSync). Several `xvfb-run -a` started at the same moment (a parallel ctest, other users) can
+race for a display, and pvpython then aborts with "bad X server connection": run it again.
 """
 
 import argparse
