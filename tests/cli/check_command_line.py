@@ -83,8 +83,14 @@ def check_version(out, source_dir, native, failures):
     if head is not None and head.returncode == 0:
         short = re.search(r"(?:^|-g)([0-9a-f]{7,40})(?:-dirty)?$", commit)
         if not short or not head.stdout.strip().startswith(short.group(1)):
-            failures.append(f"--version: commit {commit!r} is not HEAD {head.stdout.strip()} "
-                            "(rebuild after a commit?)")
+            # Others may commit to the tree between the build and this test: a commit whose
+            # successors change no source (src, include, CMakeLists.txt) built the same binary.
+            same = short and subprocess.run(
+                ["git", "-C", source_dir, "diff", "--quiet", short.group(1), "HEAD", "--",
+                 "src", "include", "CMakeLists.txt"], capture_output=True, timeout=30)
+            if not same or same.returncode != 0:
+                failures.append(f"--version: commit {commit!r} is not HEAD "
+                                f"{head.stdout.strip()} (rebuild after a commit?)")
     elif commit != "unknown":
         failures.append(f"--version: commit {commit!r} outside a git checkout, expected unknown")
     word = {"ON": "native", "OFF": "portable"}.get(native.upper())
