@@ -189,7 +189,7 @@ def write_docs(rows, methods, cases, mults, supports, elapsed, args):
           "growth beyond its bound, no particle through a wall nor over the speed bound, nothing "
           "non-finite; fluid that left through an open side or over a wall is removed and the "
           "cell says how much); a stable cell can still be inaccurate, so each table shows the "
-          "max density error and the energy drift. The watchdog's bounds are those of src/simulation.cpp (README, \"Runs that fail\").", ""]
+          "max density error and the energy drift. The watchdog's bounds are those of src/simulation.cpp (docs/running.md, \"Runs that fail\").", ""]
     L += ["Stable cells per method, out of the cells of the grid (all cases, supports and steps), "
           "and at the paper's claim \"even when the number of neighbouring particles is low\" "
           "(H <= 2 dx) and \"even with higher time steps\" (dt >= 2 x the CFL step):", "",

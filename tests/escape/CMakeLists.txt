@@ -1,4 +1,4 @@
-# Fluid that leaves the domain (README, "Fluid that leaves the domain is removed"): particles
+# Fluid that leaves the domain (docs/running.md, "Fluid that leaves the domain is removed"): particles
 # thrown out through an open top and over a wall are removed and reported, the run completes
 # (1 and 2 ranks bitwise equal, restarts from checkpoints before and between the removals);
 # through a wall the run still stops (exit 3).

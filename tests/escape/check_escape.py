@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Fluid that leaves the domain (README, "Fluid that leaves the domain is removed"): removed
+"""Fluid that leaves the domain (docs/running.md, "Fluid that leaves the domain is removed"): removed
 when it left through an open side or over a wall, the run stopped when it went through a wall.
 Runs the real binary under MPI.
 

@@ -1,4 +1,4 @@
-# Fluid particles shot out of an open tank (README, "Fluid that leaves the domain is removed";
+# Fluid particles shot out of an open tank (docs/running.md, "Fluid that leaves the domain is removed";
 # tests/escape): a pool 0.4 m wide, 0.1 m deep at rest in a 0.4 m square domain walled on x-,
 # x+ and y- (the top is open), and two particles thrown out of it. The watchdog's margin
 # beyond the box is the support + the walls' depth + a quarter of the domain: 0.04 + 0.06 +
