@@ -3,6 +3,7 @@
 // tolerance (default ufactor 30, i.e. 1.03 times the mean part weight; METIS manual 5.1,
 // METIS_OPTION_UFACTOR) plus the weight of one cell (the granularity of a cell partition).
 #include "hybridsph/decomposition.hpp"
+#include "support/mpi_checks.hpp"
 
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -28,8 +29,13 @@ TEST(MetisDecomposition, SameMapOnEveryRankAndEveryCallBalanced) {
   const Decomposition a = metis_decomposition<2>(MPI_COMM_WORLD, grid, share, {});
   const Decomposition b = metis_decomposition<2>(MPI_COMM_WORLD, grid, share, {});
   EXPECT_EQ(a.owners(), b.owners()) << "the same input must give the same map";
-  ASSERT_EQ(static_cast<std::int64_t>(a.owners().size()), grid.size());
-  for (int o : a.owners()) ASSERT_TRUE(o >= 0 && o < nranks);
+  // Checked on each rank's own map, then agreed on by all ranks before the broadcast: a rank
+  // that returned alone would leave the others waiting in it.
+  bool valid = static_cast<std::int64_t>(a.owners().size()) == grid.size();
+  for (int o : a.owners()) valid = valid && o >= 0 && o < nranks;
+  EXPECT_TRUE(valid) << "rank " << rank << ": " << a.owners().size() << " owners for "
+                     << grid.size() << " cells, or an owner outside [0, " << nranks << ")";
+  if (!testing::all_ranks(valid)) return;
 
   std::vector<int> root = a.owners();
   MPI_Bcast(root.data(), static_cast<int>(root.size()), MPI_INT, 0, MPI_COMM_WORLD);

@@ -9,6 +9,7 @@
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
 
+#include "support/mpi_checks.hpp"
 #include "support/run_support.hpp"
 
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@ namespace hybridsph {
 namespace {
 
 using testing::json_number;
+using testing::on_rank0;
 using testing::read_text;
 using testing::shared_temp_dir;
 
@@ -61,7 +63,9 @@ void expect_same_positions(const std::string& yaml, const std::string& tag,
           << kind << ": the relative criterion never kept the lists";
     }
   }
-  if (rank == 0) {
+  // The 1-rank reference and the comparison on rank 0, in a function of their own: a failed
+  // ASSERT returns from it and rank 0 still meets the other ranks at the barrier.
+  on_rank0([&] {
     const Case c = parse_case_text(yaml, tag + ".yaml");
     options.output_dir = dir / "one";
     ASSERT_EQ(run_case(MPI_COMM_SELF, c, options), 0);
@@ -89,7 +93,7 @@ void expect_same_positions(const std::string& yaml, const std::string& tag,
       EXPECT_EQ(differ, 0u) << "velocities differ bitwise between rank counts";
     }
     std::filesystem::remove_all(dir);
-  }
+  });
   MPI_Barrier(MPI_COMM_WORLD);
 }
 

@@ -10,6 +10,7 @@
 #include "hybridsph/io/reader.hpp"
 #include "hybridsph/simulation.hpp"
 
+#include "support/mpi_checks.hpp"
 #include "support/run_support.hpp"
 
 #include <fmt/format.h>
@@ -24,6 +25,7 @@
 namespace hybridsph {
 namespace {
 
+using testing::on_rank0;
 using testing::read_text;
 using testing::shared_temp_dir;
 
@@ -74,7 +76,8 @@ void expect_restart_bitwise(const std::string& yaml, const std::string& tag,
   const Case restored = restart_case(checkpoint);
   ASSERT_EQ(run_case(MPI_COMM_WORLD, restored, again), 0);
 
-  if (rank == 0) {
+  // rank 0's comparison in a function of its own: a failed ASSERT still reaches the barrier
+  on_rank0([&] {
     const std::string series = read_text(dir / "whole" / "series.xmf");
     EXPECT_EQ(read_text(dir / "parts" / "series.xmf"), series) << "series.xmf differs";
     int last = 0;
@@ -125,7 +128,7 @@ void expect_restart_bitwise(const std::string& yaml, const std::string& tag,
                 parts_summary.value(key, nlohmann::json()))
           << key << " differs after the restart";
     std::filesystem::remove_all(dir);
-  }
+  });
   MPI_Barrier(MPI_COMM_WORLD);
 }
 

@@ -27,6 +27,7 @@
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
 
+#include "support/mpi_checks.hpp"
 #include "support/reference.hpp"
 #include "support/run_support.hpp"
 
@@ -48,6 +49,7 @@ namespace hybridsph {
 namespace {
 
 using testing::json_number;
+using testing::on_rank0;
 using testing::read_text;
 using testing::shared_temp_dir;
 
@@ -86,8 +88,6 @@ int snapshot_count(const std::filesystem::path& dir) {
 TEST(DfsphTest, HydrostaticTank) {
   constexpr double kDepth = 0.4, kWidth = 0.4, kDx = 0.02;
   constexpr double kPressureBound = 0.02;  // issue 6
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const Case c = parse_case_text(kTank, "dfsph_tank.yaml");
   const auto dir = shared_temp_dir("dfsph_tank");
   RunOptions options;
@@ -96,7 +96,8 @@ TEST(DfsphTest, HydrostaticTank) {
   const double wall0 = MPI_Wtime();
   ASSERT_EQ(run_case(MPI_COMM_WORLD, c, options), 0);
   const double wall = MPI_Wtime() - wall0;
-  if (rank == 0) {
+  // rank 0's checks in a function of their own: a failed ASSERT still reaches the barrier
+  on_rank0([&] {
     const std::string json = read_text(dir / "summary.json");
     const double target = 1e-4;  // the default method.density_error (docs/case-file.md)
     const double err_max = json_number(json, "dfsph_density_error", "max");
@@ -150,7 +151,7 @@ TEST(DfsphTest, HydrostaticTank) {
               << rel_gH << ")\n";
     EXPECT_LT(std::abs(rel), kPressureBound) << "bottom pressure not hydrostatic";
     std::filesystem::remove_all(dir);
-  }
+  });
   MPI_Barrier(MPI_COMM_WORLD);
 }
 

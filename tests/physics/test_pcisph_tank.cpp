@@ -17,6 +17,7 @@
 #include "hybridsph/simulation.hpp"
 #include "methods/pcisph/method.hpp"
 
+#include "support/mpi_checks.hpp"
 #include "support/run_support.hpp"
 
 #include <gtest/gtest.h>
@@ -35,6 +36,7 @@ namespace hybridsph {
 namespace {
 
 using testing::json_number;
+using testing::on_rank0;
 using testing::read_text;
 using testing::shared_temp_dir;
 
@@ -62,8 +64,6 @@ effects:
 )";
 
 TEST(PcisphTankTest, HydrostaticAtRest) {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const Case c = parse_case_text(kTank, "pcisph_tank.yaml");
   const auto dir = shared_temp_dir("pcisph_tank");
   RunOptions options;
@@ -72,7 +72,8 @@ TEST(PcisphTankTest, HydrostaticAtRest) {
   const double wall0 = MPI_Wtime();
   ASSERT_EQ(run_case(MPI_COMM_WORLD, c, options), 0);
   const double wall = MPI_Wtime() - wall0;
-  if (rank == 0) {
+  // rank 0's checks in a function of their own: a failed ASSERT still reaches the barrier
+  on_rank0([&] {
     // Per-step density error (predicted, at the last corrector pass) and iterations.
     const std::string json = read_text(dir / "summary.json");
     const double err_max = json_number(json, "pcisph_density_error", "max");
@@ -124,7 +125,7 @@ TEST(PcisphTankTest, HydrostaticAtRest) {
               << rel_gH << ")\n";
     EXPECT_LT(std::abs(rel), kPressureBound) << "bottom pressure not hydrostatic";
     std::filesystem::remove_all(dir);
-  }
+  });
   MPI_Barrier(MPI_COMM_WORLD);
 }
 
