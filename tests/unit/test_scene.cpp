@@ -134,5 +134,38 @@ TEST(SceneTest, DefaultWallsCoverTheSupportAndNoMore) {
   }
 }
 
+// The fluid the obstacles take: per obstacle and block, against the same scene without them; a
+// site inside two obstacles counts for the first; an obstacle beside the fluid takes nothing.
+TEST(SceneTest, ObstacleCutsCountTheFluidTaken) {
+  const std::string base =
+      "dimension: 2\ndomain: {lo: [0, 0], hi: [2, 1]}\nresolution: {dx: 0.05}\n"
+      "fluid: [{box: {lo: [0, 0], hi: [0.5, 0.5]}}, {box: {lo: [1, 0], hi: [1.5, 0.5]}}]\n"
+      "method: {type: wcsph, c0: 10}\ntime: {end: 1}\n";
+  const Resolved alone = resolve(parse_case_text(base, "cuts.yaml"));
+  EXPECT_TRUE(alone.obstacle_cuts.empty());
+  const Case c = parse_case_text(base +
+                                     "obstacles:\n"
+                                     "  - box: {lo: [1.2, 0], hi: [1.3, 0.2]}\n"   // in fluid[1]
+                                     "  - box: {lo: [1.2, 0], hi: [1.4, 0.2]}\n"   // and over [0]
+                                     "  - box: {lo: [0.7, 0], hi: [0.8, 0.2]}\n",  // no fluid
+                                 "cuts.yaml");
+  const Resolved r = resolve(c);
+  ASSERT_EQ(r.obstacle_cuts.size(), 2u);
+  const ObstacleCut& first = r.obstacle_cuts[0];
+  const ObstacleCut& second = r.obstacle_cuts[1];
+  EXPECT_EQ(first.obstacle, 0u);
+  EXPECT_EQ(first.block, 1u);
+  EXPECT_EQ(second.obstacle, 1u);
+  EXPECT_EQ(second.block, 1u);
+  // Cubic lattice, sites at (k + 1/2) dx: the fluid is kept off an obstacle by dx/2, so the first
+  // box takes the 2 x 4 sites strictly within dx/2 of it, and the second its 4 x 4 but for those.
+  EXPECT_EQ(first.removed, 8);
+  EXPECT_EQ(second.removed, 8);
+  EXPECT_EQ(first.sites, 100);
+  EXPECT_EQ(first.removed + second.removed, alone.n_fluid - r.n_fluid);
+  EXPECT_DOUBLE_EQ(first.share(), 0.08);
+  EXPECT_EQ(describe(first), "obstacles[0] took 8 of the 100 particles of fluid[1] (8 %)");
+}
+
 }  // namespace
 }  // namespace hybridsph
