@@ -54,9 +54,25 @@ foreach(src ${MPI_SOURCES})
   endforeach()
 endforeach()
 
+# Known failures (label known_failure). A check that fails for a stated reason stays registered,
+# and its entry asserts the bad figure it measures: in a band centred on the measured value,
+# with the band's source (value, commit, command, spread) written beside it. The entry turns on
+# that mode: HYBRIDSPH_KNOWN_FAILURE=1 in its environment for the GoogleTest binaries
+# (tests/support/known_failure.hpp), --known-failure for the Python checks; only the failing
+# check is replaced, the test's other checks run as usual. So the entry fails when the figure
+# leaves its band either way (fixed: make it an ordinary test again; or worse), and when the run
+# crashes, aborts or cannot find its files, which an expected-failure mark would count as the
+# failure (known_failures_fail_on_crash below checks it). Each test's timeout is at most 600 s.
 # Script-driven tests (the binary as a user runs it). Each folder registers its own.
 foreach(dir cli paraview physics slow liquid convergence stability escape)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Every known failure fails when its program crashes (SIGSEGV, abort()): its own command and
+# environment, run with the built programs replaced by stand-ins that crash.
+add_test(NAME known_failures_fail_on_crash
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/crash_known_failures.py
+                 ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties(known_failures_fail_on_crash PROPERTIES LABELS unit TIMEOUT 300)

@@ -26,22 +26,26 @@ convergence_test(convergence_sod sod)
 convergence_test(convergence_sod_full sod SLOW ARGS --full)
 # Hydrostatic tank (WCSPH, PCISPH, DFSPH): the rms pressure error against rho0 g (H - y) falls
 # at every refinement (dx 0.5/10, 0.5/15, 0.5/20 after 1 s; full: 0.5/20, 0.5/30, 0.5/40 after 2 s).
-foreach(method wcsph pcisph dfsph)
-  convergence_test(convergence_hydrostatic_${method} hydrostatic ARGS --methods ${method})
-  convergence_test(convergence_hydrostatic_${method}_full hydrostatic SLOW ARGS --full --methods ${method})
-endforeach()
-# Known failure (measured 2026-12-15, 2 ranks): DFSPH's error does not fall with resolution,
-# 0.0287 -> 0.0447 -> 0.0406 at dx 0.5/10, 0.5/15, 0.5/20 after 1 s (WCSPH 1.18 -> 0.772 ->
-# 0.254, PCISPH 0.113 -> 0.0472 -> 0.0454 pass). ctest counts it as passing while it fails.
-# With the defaults of 2026-12-17 (omega 0.8, wall force with its step limit), 2 ranks:
-# 0.0378 -> 0.0888 -> 0.0742 (omega 0.8 without the force: 0.0292 -> 0.0625; omega 0.5 with
-# it: 0.0251 -> 0.0838, first two resolutions only).
+# Known failure (tests/CMakeLists.txt): DFSPH's fast variant, whose error does not fall with
+# resolution; it asserts the largest ratio of an error to the coarser one's (below 1 when the
+# error falls) in its measured band. Measured at commit 0e083b0 (src as in 83c45d1, Release
+# build, 2 ranks, `check_convergence.py hydrostatic --methods dfsph`): 0.0378 -> 0.0890 ->
+# 0.0629, ratio 2.36; the same with hybridsph --skin 0.15 / 0.25 / 0.3 (summation order only):
+# 0.0378 -> 0.0857 -> 0.0629 (2.27), 0.0457 -> 0.0976 -> 0.0617 (2.14), 0.0587 -> 0.0919 ->
+# 0.0643 (1.57). Band: that spread, 1.57-2.36, widened by about 0.25. The wall force (issue 10)
+# is the suspect; WCSPH and PCISPH pass.
 # Not a known failure but failing (slow label, not in CI), measured 2026-12-17 on main, 2 ranks,
 # load 6-10: PCISPH's full mode 0.0694 at dx 0.025 -> 0.1082 at dx 0.01667 (rises), and the dx
 # 0.0125 run did not finish inside the test's timeout (exit -9 after 2125 s). Left failing:
 # the wall force (issue 10) is the suspect, as for DFSPH; not investigated.
-set_tests_properties(convergence_hydrostatic_dfsph PROPERTIES WILL_FAIL TRUE
-                     LABELS "convergence;known_failure")
+convergence_test(convergence_hydrostatic_wcsph hydrostatic ARGS --methods wcsph)
+convergence_test(convergence_hydrostatic_pcisph hydrostatic ARGS --methods pcisph)
+convergence_test(convergence_hydrostatic_dfsph hydrostatic
+                 ARGS --methods dfsph --known-failure 1.3 2.6)
+set_tests_properties(convergence_hydrostatic_dfsph PROPERTIES LABELS "convergence;known_failure")
+foreach(method wcsph pcisph dfsph)
+  convergence_test(convergence_hydrostatic_${method}_full hydrostatic SLOW ARGS --full --methods ${method})
+endforeach()
 # Taylor-Green vortex (WCSPH): the amplitude error against U exp(-8 pi^2 nu t / L^2) falls at every
 # refinement (16, 24, 32 per side; full: 32, 48, 64).
 convergence_test(convergence_taylor_green taylor_green)

@@ -3,7 +3,8 @@
 resolution, and the iterative solvers meet their density targets at every step. Each check
 runs the binary as a user does (2 ranks), reads summary.json and the last snapshot, and asserts
 a number stated here with its source. A failing physics check is never loosened: it fails, and
-tests/convergence/CMakeLists.txt registers it as a known failure with the measured number.
+tests/convergence/CMakeLists.txt registers it as a known failure, which asserts its measured
+number in a band (--known-failure LO HI).
 
     check_convergence.py CHECK [--full] --binary BIN -- MPIEXEC...
     CHECK: sod | hydrostatic | taylor_green | density_targets
@@ -93,10 +94,21 @@ def hydrostatic(args, tmp):
             errs.append(e)
             print(f"  {method} dx = {dx:.4g}: rms pressure error / (rho0 g H) = {e:.4g}")
             sphrun.cleanup(r)
-        check(all(b < a for a, b in zip(errs, errs[1:])),
-              f"hydrostatic error of {method} falls at every refinement: "
-              + " -> ".join(f"{e:.3g}" for e in errs)
-              + f" (order {order(P.resolutions(), errs):.2f})")
+        seq = (" -> ".join(f"{e:.3g}" for e in errs)
+               + f" (order {order(P.resolutions(), errs):.2f})")
+        if args.known_failure:
+            # The figure: the largest ratio of an error to the coarser one's (below 1 when the
+            # error falls at every refinement, the ordinary check).
+            lo, hi = args.known_failure
+            rise = max(b / a for a, b in zip(errs, errs[1:]))
+            check(lo <= rise <= hi,
+                  f"known failure: hydrostatic error of {method}, largest ratio of an error to "
+                  f"the coarser one's {rise:.3g} in its measured band [{lo:g}, {hi:g}]: {seq}"
+                  + ("" if lo <= rise <= hi else " (the figure moved: if the error now falls at "
+                     "every refinement, make it an ordinary test)"))
+        else:
+            check(all(b < a for a, b in zip(errs, errs[1:])),
+                  f"hydrostatic error of {method} falls at every refinement: {seq}")
 
 
 # Taylor-Green ---------------------------------------------------------------------------------
@@ -164,6 +176,10 @@ def main():
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--binary", required=True)
     ap.add_argument("--methods", default="wcsph")
+    ap.add_argument("--known-failure", nargs=2, type=float, metavar=("LO", "HI"),
+                    help="hydrostatic, a registered known failure (tests/CMakeLists.txt): assert "
+                    "the largest ratio of an error to the coarser one's in [LO, HI] instead of "
+                    "'falls at every refinement'")
     argv = sys.argv[1:]
     cut = argv.index("--") if "--" in argv else len(argv)
     args = ap.parse_args(argv[:cut])

@@ -28,10 +28,15 @@
 //                           density.
 // LiquidSlow.* (label slow): the dam break at the case's dx = 0.02 m, and the sloshing period at
 // dx = 0.025 m.
+// Registered known failures (tests/liquid/CMakeLists.txt; HYBRIDSPH_KNOWN_FAILURE=1): the checks
+// listed for the method in kKnownFailures below assert their measured bands instead of their
+// bounds (tests/support/known_failure.hpp); every other check runs as usual.
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
 #include "hybridsph/scene.hpp"
 #include "hybridsph/simulation.hpp"
+#include "support/known_divergence.hpp"
+#include "support/known_failure.hpp"
 #include "support/reference.hpp"
 #include "support/run_support.hpp"
 
@@ -44,6 +49,7 @@
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -52,7 +58,10 @@
 namespace hybridsph {
 namespace {
 
+using testing::Band;
+using testing::in_band;
 using testing::json_number;
+using testing::known_failure_mode;
 using testing::read_text;
 using testing::run_in_temp_dir;
 
@@ -79,6 +88,52 @@ std::vector<std::string> method_overrides() {
 std::string method_label() {
   const char* env = std::getenv("HYBRIDSPH_LIQUID_SET");
   return env ? env : "method.type=wcsph";
+}
+
+/// A check of the battery that fails for `method` (HYBRIDSPH_LIQUID_SET) for its stated
+/// reason, with the band of its measured figure.
+struct KnownFailure {
+  const char* method;
+  const char* check;
+  Band band;
+};
+
+// Each band: measured on 2 ranks at commit 0e083b0 with `ctest --test-dir build/ha -R <entry> -V`
+// (the "[liquid]" line prints the figure), centred on the measured value; the margin is stated.
+const KnownFailure kKnownFailures[] = {
+    // WCSPH tank: interior 0.03625, the same on 1, 2, 3 ranks; band +- 18 %.
+    {"method.type=wcsph", "tank_interior", {0.030, 0.043}},
+    // The paper's reading (an elastic solid, docs/method.md "Why the paper cannot be followed
+    // for a liquid"); each figure the same on 1, 2 and 3 ranks. The tilted tank keeps its tilt:
+    // smallest centroid offset 0.99871 of the initial one (at most 1 by construction; band: down
+    // to 0.98, where a solid that sags rather than sloshes would still be).
+    {"method.type=hybrid;method.reading=paper", "slosh_kept", {0.98, 1.0}},
+    // Viscous tank: surface range 8.334 dx after 3 s (bound 2 dx); band +- 5 %.
+    {"method.type=hybrid;method.reading=paper", "viscous_range_dx", {7.9, 8.8}},
+    // Dam break: the watchdog stops it at t = 0.06229 s (step 317); band +- 12 %.
+    {"method.type=hybrid;method.reading=paper", "dam_diverged", {0.055, 0.070}},
+    // Tank: interior 0.2103 (bound 0.01), bottom pressure -0.0821 (bound |.| < 0.05); +- 7 %.
+    {"method.type=hybrid;method.reading=paper", "tank_interior", {0.195, 0.225}},
+    {"method.type=hybrid;method.reading=paper", "tank_bottom", {-0.088, -0.076}},
+    // Slow variants: the watchdog stops the tilted tank at dx 0.025 m at t = 0.07472 s (step
+    // 361) and the dam break at dx 0.02 m at t = 0.04514 s (step 460); bands +- 12 %.
+    {"method.type=hybrid;method.reading=paper", "slosh_fine_diverged", {0.066, 0.084}},
+    {"method.type=hybrid;method.reading=paper", "dam_fine_diverged", {0.040, 0.051}},
+};
+
+/// In known-failure mode, the band of `check` for the method under test, if it is a known
+/// failure; otherwise (or in an ordinary run) none: the check asserts its bound.
+std::optional<Band> known_band(const std::string& check) {
+  if (!known_failure_mode()) return std::nullopt;
+  bool registered = false;
+  for (const auto& k : kKnownFailures) {
+    if (method_label() != k.method) continue;
+    registered = true;
+    if (check == k.check) return k.band;
+  }
+  if (!registered)
+    ADD_FAILURE() << "known-failure mode, but no known failure of " << method_label();
+  return std::nullopt;
 }
 
 std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
@@ -186,8 +241,13 @@ double linear_period(double W, double H) {
   return 2.0 * std::numbers::pi / std::sqrt(kG * k * std::tanh(k * H));
 }
 
-void slosh_period(double dx, double end) {
+/// `name`: the checks' names in kKnownFailures are name + "_kept" (the smallest centroid offset
+/// over the run / the initial one) and name + "_diverged" (the time the watchdog stops the run).
+void slosh_period(double dx, double end, const std::string& name) {
   const Case c = tank_case(method_overrides(), dx, end, 0.01, false);
+  if (const auto band = known_band(name + "_diverged"))
+    return testing::expect_diverged(
+        c, "liquid_slosh", "[liquid] " + method_label() + " slosh dx " + std::to_string(dx), *band);
   const auto dir = run_in_temp_dir(c, "liquid_slosh");
   ASSERT_FALSE(dir.empty()) << "the run failed";
   // Checks in a lambda: a failed ASSERT leaves it, never the barrier below.
@@ -211,10 +271,18 @@ void slosh_period(double dx, double end) {
       const double T = crossings.size() >= 3 ? crossings[2] - crossings[0] : NAN;
       double xmin = 0.0;
       for (double v : xc) xmin = std::min(xmin, v);
+      // the smallest offset over the run as a fraction of the initial one (negative once the
+      // centroid crossed the middle; near 1 for an elastic solid, which keeps its tilt)
+      const double kept = *std::min_element(xc.begin(), xc.end()) / xc.front();
       std::cout << "[liquid] " << method_label() << " slosh dx " << dx << ": centroid offset "
-                << xc.front() << " m at t = 0, lowest " << xmin << " m; " << crossings.size()
-                << " crossings; period " << T << " s vs linear theory " << T_lin << " s (error "
-                << (T - T_lin) / T_lin << "); " << clamp_record(dir) << "\n";
+                << xc.front() << " m at t = 0, lowest " << xmin << " m (smallest offset / initial "
+                << kept << "); " << crossings.size() << " crossings; period " << T
+                << " s vs linear theory " << T_lin << " s (error " << (T - T_lin) / T_lin << "); "
+                << clamp_record(dir) << "\n";
+      if (const auto band = known_band(name + "_kept")) {
+        EXPECT_PRED_FORMAT2(in_band, kept, *band) << "the surface did not slosh";
+        return;
+      }
       ASSERT_GE(crossings.size(), 3u)
           << "the surface did not slosh (an elastic solid keeps its tilt)";
       EXPECT_LT(std::abs(T - T_lin) / T_lin, 0.05);
@@ -224,11 +292,11 @@ void slosh_period(double dx, double end) {
 }
 
 TEST(Liquid, SloshPeriod) {
-  slosh_period(0.04, 2.7);
+  slosh_period(0.04, 2.7, "slosh");
 }
 
 TEST(LiquidSlow, SloshPeriodFine) {
-  slosh_period(0.025, 2.7);
+  slosh_period(0.025, 2.7, "slosh_fine");
 }
 
 TEST(Liquid, ViscousSloshLevels) {
@@ -254,7 +322,10 @@ TEST(Liquid, ViscousSloshLevels) {
       std::cout << "[liquid] " << method_label() << " viscous slosh (nu 0.2) at t = " << snap.time
                 << ": surface range " << range << " m (" << range / dx << " dx), tilt " << tilt
                 << " deg; " << clamp_record(dir) << "\n";
-      EXPECT_LE(range, 2.0 * dx);
+      if (const auto band = known_band("viscous_range_dx"))
+        EXPECT_PRED_FORMAT2(in_band, range / dx, *band);
+      else
+        EXPECT_LE(range, 2.0 * dx);
     }();
   if (rank() == 0) std::filesystem::remove_all(dir);
   MPI_Barrier(MPI_COMM_WORLD);
@@ -280,13 +351,18 @@ struct DamResult {
 };
 
 /// Runs a dam break, checks the surge front against Martin & Moyce on [T_lo, T_hi] and (if
-/// `energy`) the energy bound; prints the measured numbers.
+/// `energy`) the energy bound; prints the measured numbers. `name`: the checks' names in
+/// kKnownFailures are name + "_front", name + "_energy" and name + "_diverged" (the run does not
+/// survive: the time the watchdog stops it).
 void dam_break(const std::vector<std::string>& set, double T_lo, double T_hi, bool energy,
-               const std::string& tag) {
+               const std::string& tag, const std::string& name) {
   std::vector<std::string> all = set;
   all.push_back("output.fields=[velocity, acceleration, density, pressure]");
   const Case c = parse_case(std::string(HYBRIDSPH_SOURCE_DIR) + "/cases/dam_break_2d.yaml", all);
   const Resolved r = resolve(c);
+  if (const auto band = known_band(name + "_diverged"))
+    return testing::expect_diverged(c, "liquid_dam", "[liquid] " + method_label() + " " + tag,
+                                    *band);
   const auto dir = run_in_temp_dir(c, "liquid_dam");
   ASSERT_FALSE(dir.empty()) << "the run failed (blew up?)";
   // Checks in a lambda: a failed ASSERT leaves it, never the barrier below.
@@ -347,10 +423,15 @@ void dam_break(const std::vector<std::string>& set, double T_lo, double T_hi, bo
                 << ", wall " << wall << " s, " << (r.n_fluid + r.n_wall) * steps / wall
                 << " particle-steps/s; " << clamp_record(dir) << "\n";
       EXPECT_GT(checked, 0);
-      EXPECT_LE(std::abs(res.worst), 0.15) << "surge front vs Martin & Moyce (1952)";
-      if (energy) {
+      if (const auto band = known_band(name + "_front"))
+        EXPECT_PRED_FORMAT2(in_band, res.worst, *band) << "signed worst Z / Z_MM - 1";
+      else
+        EXPECT_LE(std::abs(res.worst), 0.15) << "surge front vs Martin & Moyce (1952)";
+      if (!energy) return;
+      if (const auto band = known_band(name + "_energy"))
+        EXPECT_PRED_FORMAT2(in_band, (e1 - e0) / std::abs(e0), *band) << "(E_end - E0) / |E0|";
+      else
         EXPECT_LE(e1 - e0, bound) << "energy rose above the bound of docs/method.md";
-      }
     }();
   if (rank() == 0) std::filesystem::remove_all(dir);
   MPI_Barrier(MPI_COMM_WORLD);
@@ -360,12 +441,12 @@ TEST(Liquid, DamBreak) {
   // T = 3 at t = 3 / sqrt(2 g) = 0.677 s
   dam_break(
       with(method_overrides(), {"resolution.dx=0.04", "time.end=0.68", "output.interval=0.02"}),
-      1.0, 3.0, true, "dam break dx 0.04");
+      1.0, 3.0, true, "dam break dx 0.04", "dam");
 }
 
 TEST(LiquidSlow, DamBreakFine) {
   dam_break(with(method_overrides(), {"time.end=0.68", "output.interval=0.02"}), 1.0, 3.0, true,
-            "dam break dx 0.02");
+            "dam break dx 0.02", "dam_fine");
 }
 
 // --- hydrostatic tank ------------------------------------------------------------------------
@@ -444,9 +525,18 @@ TEST(Liquid, HydrostaticTank) {
                 << max_interior << ", bottom pressure " << p_bottom << " Pa vs rho0 g (H - y) "
                 << p_ref << " Pa (error " << (p_bottom - p_ref) / p_ref << "); "
                 << clamp_record(dir) << "\n";
-      EXPECT_LE(max_compression, eta);
-      EXPECT_LE(max_interior, eta);
-      EXPECT_LT(std::abs(p_bottom - p_ref) / p_ref, 0.05);
+      if (const auto band = known_band("tank_compression"))
+        EXPECT_PRED_FORMAT2(in_band, max_compression, *band);
+      else
+        EXPECT_LE(max_compression, eta);
+      if (const auto band = known_band("tank_interior"))
+        EXPECT_PRED_FORMAT2(in_band, max_interior, *band);
+      else
+        EXPECT_LE(max_interior, eta);
+      if (const auto band = known_band("tank_bottom"))
+        EXPECT_PRED_FORMAT2(in_band, (p_bottom - p_ref) / p_ref, *band);
+      else
+        EXPECT_LT(std::abs(p_bottom - p_ref) / p_ref, 0.05);
       // The walls are boundary particles outside the domain box: a fluid particle beyond a face
       // has entered the wall.
       const bool inside =

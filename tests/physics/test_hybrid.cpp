@@ -6,14 +6,20 @@
 //   ClosedBoxEnergy: a block falling in a closed box, no viscosity, clamp on, 2,000 steps:
 //     |E_end - E_0| <= 2 dt max|P|, P = sum m a . v the power of the forces (the bound of
 //     docs/method.md, section 6), E = kinetic + pair potential + gravity + heat.
-// Measured numbers are printed on rank 0. Both are registered as known failures (WILL_FAIL
-// in tests/physics/CMakeLists.txt) with the numbers measured in the issue note: the clamp's
-// position jumps do work that its heat does not book, and the virial bottom pressure is far
-// from hydrostatic. When they start passing, ctest reports it and the mark must go.
+// Measured numbers are printed on rank 0. Both are registered known failures (ctest entry
+// test_hybrid_np2, HYBRIDSPH_KNOWN_FAILURE=1; docs/method.md, "Measured status of the hybrid
+// method"), which in that mode assert their measured bands (tests/support/known_failure.hpp):
+//   HydrostaticAtRest: the tank does not stay at rest: the run's energy watchdog stops it
+//     (summary.json status "diverged"); asserted: the time it stops, in its band;
+//   ClosedBoxEnergy: the clamp's position jumps do work that its heat does not book; asserted:
+//     |E_end - E_0| in its band.
 #include "hybridsph/case.hpp"
 #include "hybridsph/output.hpp"
 #include "hybridsph/simulation.hpp"
 #include "methods/hybrid/method.hpp"
+#include "support/known_divergence.hpp"
+#include "support/known_failure.hpp"
+#include "support/mpi_checks.hpp"
 #include "support/run_support.hpp"
 
 #include <gtest/gtest.h>
@@ -26,9 +32,24 @@
 namespace hybridsph {
 namespace {
 
+using testing::Band;
+using testing::in_band;
 using testing::json_number;
+using testing::known_failure_mode;
+using testing::on_rank0;
 using testing::read_text;
 using testing::run_in_temp_dir;
+
+// The known failures' bands, measured at commit 0e083b0 (src as in 83c45d1) with
+// `mpiexec -n 2 test_hybrid` (the figures are printed on rank 0) and, for the spread,
+// `hybridsph` on the same case with --skin 0.15 / 0.25 (summation order only) and 1 and 3 ranks:
+// Tank: the time at which the energy watchdog stops the run: t = 0.0400684 s (step 326), the
+// same to all digits over 1, 2, 3 ranks and --skin 0.15, 0.2, 0.25. With no spread measured,
+// the band is the figure +- 12 % (+- 40 steps), room for a change of rounding elsewhere.
+constexpr Band kTankDivergenceBand{0.035, 0.045};
+// Closed box: |E_end - E_0| = 1.35286 J (bound 2 dt max|P| = 2.66e-3 J), the same to ten digits
+// over 1 and 2 ranks and --skin 0.15, 0.2, 0.25; band +- 3.5 %.
+constexpr Band kEnergyDriftBand{1.30, 1.40};
 
 std::string snapshot_name(int index) {
   char name[64];
@@ -37,13 +58,13 @@ std::string snapshot_name(int index) {
 }
 
 TEST(HybridTankTest, HydrostaticAtRest) {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const Case c = parse_case(std::string(HYBRIDSPH_SOURCE_DIR) + "/cases/hydrostatic_2d.yaml",
                             {"method.reading=paper", "time.end=0.5", "output.interval=0.25"});
+  if (known_failure_mode())
+    return testing::expect_diverged(c, "hybrid_tank", "[hybrid tank]", kTankDivergenceBand);
   const auto dir = run_in_temp_dir(c, "hybrid_tank");
-  ASSERT_FALSE(dir.empty());
-  if (rank == 0) {
+  ASSERT_FALSE(dir.empty());  // the run's status: the same on every rank
+  on_rank0([&] {
     const double eta = c.method.get<HybridParams>().eta, rho0 = c.material.rho0, g = 9.81;
     const double support = c.kernel.support * c.dx;
     const auto snap = read_snapshot(dir / snapshot_name(2), "fluid");
@@ -82,13 +103,11 @@ TEST(HybridTankTest, HydrostaticAtRest) {
     EXPECT_LT(std::abs(p_bottom - p_ref) / p_ref, 0.05);
     EXPECT_TRUE(inside) << "a fluid particle left the tank";
     std::filesystem::remove_all(dir);
-  }
+  });
   MPI_Barrier(MPI_COMM_WORLD);
 }
 
 TEST(HybridEnergyTest, ClosedBoxBudget) {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const double dt = 1e-4;
   const Case c = parse_case_text(R"(
 dimension: 2
@@ -105,8 +124,8 @@ effects: {gravity: [0, -9.81]}
 )",
                                  "closed_box.yaml");
   const auto dir = run_in_temp_dir(c, "hybrid_energy");
-  ASSERT_FALSE(dir.empty());
-  if (rank == 0) {
+  ASSERT_FALSE(dir.empty());  // the run's status: the same on every rank
+  on_rank0([&] {
     const std::string json = read_text(dir / "summary.json");
     const double e0 = json_number(json, "energy", "initial_total");
     const double e1 = json_number(json, "energy", "total");
@@ -125,9 +144,12 @@ effects: {gravity: [0, -9.81]}
     const double bound = 2.0 * dt * max_power;
     std::cout << "[hybrid energy] E0 " << e0 << " J, E_end " << e1 << " J, drift " << e1 - e0
               << " J (heat " << heat << " J); bound 2 dt max|P| = " << bound << " J\n";
-    EXPECT_LE(std::abs(e1 - e0), bound);
+    if (known_failure_mode())
+      EXPECT_PRED_FORMAT2(in_band, std::abs(e1 - e0), kEnergyDriftBand);
+    else
+      EXPECT_LE(std::abs(e1 - e0), bound);
     std::filesystem::remove_all(dir);
-  }
+  });
   MPI_Barrier(MPI_COMM_WORLD);
 }
 

@@ -23,8 +23,8 @@
 #include "hybridsph/output.hpp"
 #include "hybridsph/scene.hpp"
 #include "hybridsph/simulation.hpp"
+#include "support/known_failure.hpp"
 #include "support/riemann.hpp"
-
 #include "support/run_support.hpp"
 
 #include <gtest/gtest.h>
@@ -38,12 +38,16 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace hybridsph {
 namespace {
 
+using testing::Band;
+using testing::in_band;
+using testing::known_failure_mode;
 using testing::shared_temp_dir;
 
 constexpr double kGamma = 1.4;
@@ -216,10 +220,15 @@ SodResult sod(int k, const std::vector<std::string>& extra = {}, const std::stri
   return r;
 }
 
-void expect_sod(int k, const SodResult& r) {
+/// `l1_band`: a registered known failure's measured band for L1(rho), asserted instead of
+/// SWIFT/SPHENIX's bound (tests/support/known_failure.hpp).
+void expect_sod(int k, const SodResult& r, std::optional<Band> l1_band = std::nullopt) {
   if (rank() != 0) return;
   EXPECT_NEAR(r.time, kTime, 1e-9);
-  EXPECT_LE(r.l1, kSwiftL1.at(k)) << "k = " << k << ": L1(rho) above SWIFT/SPHENIX's";
+  if (l1_band)
+    EXPECT_PRED_FORMAT2(in_band, r.l1, *l1_band);
+  else
+    EXPECT_LE(r.l1, kSwiftL1.at(k)) << "k = " << k << ": L1(rho) above SWIFT/SPHENIX's";
   EXPECT_LT(std::abs(r.energy_drift), kEnergyBound) << "k = " << k << ": energy not conserved";
   EXPECT_LT(std::abs(r.shock - r.shock_exact), kShockLengths * r.h_shocked)
       << "k = " << k << ": shock misplaced";
@@ -260,21 +269,30 @@ TEST(SodTest, EqualMassBelowSwiftFine) {
 // literature bound for them; conservation asserted): the Cullen & Dehnen and Morris & Monaghan
 // switches, fixed h (no switch), masses rho dx, the hybrid flavour without chi, and the
 // previous setup (H = 2.4 dx, cfl 0.25: Price's eta = 1.2 instead of SWIFT's parameters).
-// Label slow.
-TEST(SodTest, OtherReadingsPrinted) {
-  for (const int k : {1, 2, 4}) {
-    std::vector<SodResult> r;
-    r.push_back(sod(k, {"method.av_switch=cullen_dehnen"}, " (Cullen & Dehnen switch)"));
-    r.push_back(sod(k, {"method.av_switch=morris_monaghan"}, " (Morris & Monaghan switch)"));
-    r.push_back(sod(k, {"method.smoothing=fixed"}, " (fixed h)"));
-    r.push_back(sod(k, {}, " (masses rho dx)", true));
-    r.push_back(
-        sod(k, {"method.flavour=hybrid", "method.chi=false"}, " (hybrid flavour, chi off)"));
-    r.push_back(
-        sod(k, {"kernel.support=2.4", "time.cfl=0.25"}, " (previous setup: H = 2.4 dx, cfl 0.25)"));
-    if (rank() != 0) continue;
-    for (const auto& x : r) EXPECT_LT(std::abs(x.energy_drift), kEnergyBound);
-  }
+// Label slow; one test per k (k = 1, 2, 4), each its own ctest entry.
+void other_readings(int k) {
+  std::vector<SodResult> r;
+  r.push_back(sod(k, {"method.av_switch=cullen_dehnen"}, " (Cullen & Dehnen switch)"));
+  r.push_back(sod(k, {"method.av_switch=morris_monaghan"}, " (Morris & Monaghan switch)"));
+  r.push_back(sod(k, {"method.smoothing=fixed"}, " (fixed h)"));
+  r.push_back(sod(k, {}, " (masses rho dx)", true));
+  r.push_back(sod(k, {"method.flavour=hybrid", "method.chi=false"}, " (hybrid flavour, chi off)"));
+  r.push_back(
+      sod(k, {"kernel.support=2.4", "time.cfl=0.25"}, " (previous setup: H = 2.4 dx, cfl 0.25)"));
+  if (rank() != 0) return;
+  for (const auto& x : r) EXPECT_LT(std::abs(x.energy_drift), kEnergyBound);
+}
+
+TEST(SodTest, OtherReadingsPrintedK1) {
+  other_readings(1);
+}
+
+TEST(SodTest, OtherReadingsPrintedK2) {
+  other_readings(2);
+}
+
+TEST(SodTest, OtherReadingsPrintedK4) {
+  other_readings(4);
 }
 
 TEST(SodTest, PaperSetup) {
@@ -289,9 +307,18 @@ TEST(SodTest, PaperSetup) {
 
 // The hybrid's compressible reading (docs/method.md, open point 9) on the equal-mass tube:
 // what must hold for any reading (energy conservation, shock position) and the same L1 bound.
+// A registered known failure (ctest test_sod_hybrid_np2, HYBRIDSPH_KNOWN_FAILURE=1): chi of
+// eq. (21) switches the viscosity off and noise grows, so L1(rho) is asserted in its measured
+// band instead; the other checks run as usual.
+// Band: L1(rho) = 8.21453e-3 measured at commit 0e083b0 (src as in 83c45d1) with
+// `mpiexec -n 2 test_sod --gtest_filter=SodTest.HybridFlavour`; the same to all printed digits
+// with hybridsph on the same case on 1, 2 and 3 ranks and --skin 0.15, 0.25, 0.3 (summation
+// order); band +- 5 %.
+constexpr Band kHybridL1Band{7.8e-3, 8.6e-3};
+
 TEST(SodTest, HybridFlavour) {
   const SodResult r = sod(1, {"method.flavour=hybrid"}, " (hybrid flavour)");
-  expect_sod(1, r);
+  expect_sod(1, r, known_failure_mode() ? std::optional<Band>(kHybridL1Band) : std::nullopt);
 }
 
 // --- Toro's test 3 ------------------------------------------------------------------------

@@ -21,9 +21,11 @@ set(STABILITY_SET_dfsph "method.type=dfsph")
 set(STABILITY_SET_hybrid_eos "method.type=hybrid;method.reading=eos")
 set(STABILITY_SET_hybrid_projection "method.type=hybrid;method.reading=projection")
 
-# stability_case(NAME FILE FAST_SETS SLOW_SETS) (the names of two lists of --set overrides): stability_NAME_METHOD_np2 (fast) and
-# stability_NAME_METHOD_slow_np2 (label slow) for every method. Known failures are marked
-# below, each with its measured number.
+# stability_case(NAME FILE FAST_SETS SLOW_SETS) (the names of two lists of --set overrides):
+# stability_NAME_METHOD_np2 (fast) and stability_NAME_METHOD_slow_np2 (label slow) for every
+# method. A known failure TEST is STABILITY_KNOWN_<TEST> = "CHECK LO HI", set above the cases:
+# check_stability.py --known-failure CHECK LO HI asserts that check's measured band, the others
+# their bounds (tests/CMakeLists.txt, "Known failures").
 function(stability_case name file fast_sets slow_sets)
   foreach(method ${STABILITY_METHODS})
     foreach(variant fast slow)
@@ -38,16 +40,46 @@ function(stability_case name file fast_sets slow_sets)
         set(test stability_${name}_${method}_slow_np2)
         set(labels "stability;physics;slow")
       endif()
+      set(known)
+      if(DEFINED STABILITY_KNOWN_${test})
+        set(known --known-failure ${STABILITY_KNOWN_${test}})
+        list(APPEND labels known_failure)
+      endif()
       add_test(NAME ${test}
                COMMAND ${Python3_EXECUTABLE} ${STABILITY_DIR}/check_stability.py
                        --binary $<TARGET_FILE:hybridsph> --case ${file} --ranks 2
-                       --min-gap 0.25 --energy-fraction 0.01 --label ${method} ${args}
+                       --min-gap 0.25 --energy-fraction 0.01 --label ${method} ${args} ${known}
                        -- ${HYBRIDSPH_MPIEXEC})
-      set_tests_properties(${test} PROPERTIES LABELS "${labels}" PROCESSORS 2 TIMEOUT 1800
+      set_tests_properties(${test} PROPERTIES LABELS "${labels}" PROCESSORS 2 TIMEOUT 600
                                               ENVIRONMENT "${HYBRIDSPH_MPI_ENV}")
     endforeach()
   endforeach()
 endfunction()
+
+# Known failures (fast variants; docs/method.md, "Walls"). Each band: measured at commit 0e083b0
+# (src as in 83c45d1, Release build) with `check_stability.py --measure` and the entry's --set
+# overrides on 2 ranks; the spread with `hybridsph CASE --set ...` on 1, 2 and 3 ranks and with
+# --skin (the lists' skin: a change of summation order only).
+# eos thin sheet: contained (0.372 dx) but the booked energy rises by 18.17 J = 13.87 % of |E(0)|
+# (bound 1 %); 0 without the wall force, which then lets the film reach 0.11 dx from the face;
+# the rise stays for D = 1, 2.5, 5 v_ref^2 (11.5 %, 11.7 %, 10.7 % on an earlier commit), so it
+# is not the force's own integration error (probably the core's booked pair energy in the film
+# the force holds up). Not resolved. Spread: 0.1386899 on 1, 2, 3 ranks and --skin 0.15, 0.2,
+# 0.25, 0.3 (bitwise the same but for the last digits); band 13.87 % +- 6 % of it.
+set(STABILITY_KNOWN_stability_thin_sheet_hybrid_eos_np2 energy 0.130 0.147)
+# WCSPH dam break: the closest approach to a face is a draw from a rounding spread that straddles
+# the 0.25 dx bound. WCSPH has no wall-force step limit (DFSPH's, docs/method.md "A step late"),
+# and the head-on argument for 0.25 dx does not cover this impact. Measured: 0.2473 dx (t = 0.745
+# s, 3,340 steps), bitwise the same on 1, 2 and 3 ranks; over --skin 0.12 / 0.15 / 0.25 / 0.3:
+# 0.302 / 0.263 / 0.310 / 0.277 dx (earlier, over 15 skins in 0.1-0.3: 0.241-0.310 dx, 4 of 15
+# below 0.25; with --list-reuse verlet 0.241-0.300). The figure asserted is the run's min face
+# distance in a band that holds the whole measured spread, 0.241-0.310 dx widened by 0.02 dx, so
+# the entry does not flip with summation order: it fails when a step limit or a fix lifts the
+# approach above the band (then assert the 0.25 dx bound again), or the fluid comes closer.
+set(STABILITY_KNOWN_stability_dam_break_wcsph_np2 contained 0.22 0.33)
+# Not a known failure, but near its bound: the eos dam break, slow variant, 0.2773 dx with the
+# relative list criterion (the default), 0.267 / 0.277 / 0.262 dx over --skin 0.18 / 0.2 / 0.22
+# (summation order only; with --list-reuse verlet 0.249 / 0.226 / 0.254 dx).
 
 set(dam_fast "resolution.dx=0.05" "time.end=0.8" "output.interval=0.8" "domain.hi=[4.0,5.0]")
 set(dam_slow "resolution.dx=0.02" "time.end=1.2" "output.interval=1.2" "domain.hi=[4.0,5.0]")
@@ -72,34 +104,3 @@ set(slosh_slow "output.interval=2.5")
 stability_case(drop_circle ${HYBRIDSPH_SOURCE_DIR}/cases/drop_into_pool_2d.yaml circle_fast
                circle_slow)
 stability_case(sloshing ${HYBRIDSPH_SOURCE_DIR}/cases/sloshing_2d.yaml slosh_fast slosh_slow)
-
-# Known failures (measured 2026-12-15, 2 ranks, fast variants; docs/method.md, "Walls"):
-# eos thin sheet: contained (0.37 dx) but the booked energy rises by 13.9 J = 11.7 % of |E(0)|
-# (0 without the wall force, which then let the film reach 0.11 dx from the face).
-# DFSPH: no known failure since 2026-12-17 (the wall force with its step limit, method.wall_force
-# and method.wall_step; the restart's list rebuild fixed), measured 2026-12-17 on 1 rank (bitwise
-# the 2-rank result): dam break +0.337 dx, drop +0.363, slosh impact +0.356 (energy rise
-# 0.45 %), wall impact +0.352, thin sheet +0.368 dx. Without the force: +0.0003, +0.270,
-# -0.082, +0.232, -0.034 dx. With method.wall_approach 0.2 (the default since 2026-12-17
-# evening, docs/method.md "Walls"): thin sheet +0.387 dx (energy 0.20 %), wall impact +0.365,
-# slosh impact +0.359 (0.50 %), drop +0.363 dx; the dam break passes (2 ranks). With the step
-# limit taken where the step ends (2026-12-22, docs/method.md "A step late"), 2 ranks: thin sheet
-# +0.372 dx (energy 0.40 %), wall impact +0.387, slosh impact +0.362 (0.55 %), drop +0.363, dam
-# break +0.322 dx; slow variants all pass, the thin sheet's at +0.269 dx (energy 0.50 %).
-# eos dam break, slow variant (dx 0.02 m, to t = 1.2 s; label slow, not in CI): with the Verlet
-# criterion alone the fluid came to 0.226 dx from a face at t = 0.7063 s (12,908 steps, max
-# density error 7.92 %; 2026-12-17 at c5b32cf, and again 2026-12-22 with --list-reuse verlet),
-# under the 0.25 dx bound, and was a known failure. With the relative criterion (the default since
-# 2026-12-22): 0.2773 dx (12,865 steps), so it passes. Over --skin 0.18 / 0.2 / 0.22 (summation
-# order only): verlet 0.249 / 0.226 / 0.254 dx, relative 0.267 / 0.277 / 0.262 dx. As for the
-# WCSPH fast variant below, the rounding spread straddles the bound.
-# WCSPH dam break, fast variant: contained to 0.2473 dx (t = 0.745 s, 3,340 steps) with the
-# relative list criterion (the default since 2026-12-22, docs/benchmarks.md "The relative
-# criterion across ranks"), 0.2564 dx with --list-reuse verlet. Both are draws from a rounding
-# spread that straddles the bound: over --skin 0.1-0.3 (15 values, each a change of summation
-# order only) verlet gave 0.241-0.300 dx (2 of 15 below 0.25), relative 0.241-0.310 (4 of 15).
-# WCSPH has no wall-force step limit (DFSPH's, docs/method.md "A step late"), and the head-on
-# argument for 0.25 dx does not cover this impact.
-foreach(test stability_thin_sheet_hybrid_eos_np2 stability_dam_break_wcsph_np2)
-  set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE LABELS "stability;physics;known_failure")
-endforeach()

@@ -15,6 +15,9 @@ and checks, from summary.json:
              floor face).
 Prints one "[stability]" line with the measured numbers (docs/method.md, "Walls", quotes them).
 --measure prints without asserting (the tables of docs/method.md are made with it).
+--known-failure CHECK LO HI (a registered known failure; tests/CMakeLists.txt): the check
+CHECK (contained: the min face distance in dx; energy: max rise / |E(0)|) asserts instead that
+its figure lies in its measured band [LO, HI]; the other checks run as usual.
 """
 import argparse
 import json
@@ -35,6 +38,9 @@ def main():
     ap.add_argument("--energy-fraction", type=float, default=0.01)
     ap.add_argument("--measure", action="store_true")
     ap.add_argument("--label", default="")
+    ap.add_argument("--known-failure", nargs=3, action="append", default=[],
+                    metavar=("CHECK", "LO", "HI"),
+                    help="contained|energy: assert the figure in [LO, HI] instead of the bound")
     ap.add_argument("mpiexec", nargs="*")
     a = ap.parse_args()
     mpiexec = a.mpiexec or ["mpiexec", "--oversubscribe"]
@@ -70,6 +76,11 @@ def main():
                                            'completed' else ""))
     if a.measure:
         return 0
+    bands = {}
+    for check, lo, hi in a.known_failure:
+        if check not in ("contained", "energy"):
+            ap.error(f"--known-failure: no check {check!r} (contained, energy)")
+        bands[check] = (float(lo), float(hi))
     ok = True
     if j["status"] != "completed":
         print(f"FAIL finite: the run {j['status']}: {j.get('status_reason', '')}")
@@ -79,14 +90,29 @@ def main():
         print(f"FAIL finite: {removed} fluid particles left the domain and were removed "
               f"({100 * j['removed']['mass_share']:.3g} % of the fluid mass)")
         ok = False
-    if not gap >= a.min_gap:
+    if "contained" in bands:
+        ok = in_band("contained", "min face distance [dx]", gap, bands["contained"]) and ok
+    elif not gap >= a.min_gap:
         print(f"FAIL contained: min face distance {gap:.4g} dx < {a.min_gap} dx")
         ok = False
-    if not frac <= a.energy_fraction:
+    if "energy" in bands:
+        ok = in_band("energy", "max rise / |E0|", frac, bands["energy"]) and ok
+    elif not frac <= a.energy_fraction:
         print(f"FAIL energy: max rise {rise:.4g} J = {100 * frac:.3g} % of |E0| > "
               f"{100 * a.energy_fraction:.3g} %")
         ok = False
     return 0 if ok else 1
+
+
+def in_band(check, what, value, band):
+    """A known failure's figure against its measured band (prints PASS/FAIL)."""
+    lo, hi = band
+    if lo <= value <= hi:
+        print(f"PASS {check} (known failure): {what} {value:.4g} in its measured band [{lo:g}, {hi:g}]")
+        return True
+    print(f"FAIL {check} (known failure): {what} {value:.4g} outside its measured band "
+          f"[{lo:g}, {hi:g}] (the figure moved: if the check now passes, make it an ordinary test)")
+    return False
 
 
 if __name__ == "__main__":
