@@ -125,7 +125,7 @@ void write_summary(MPI_Comm comm, const std::filesystem::path& path, RunReport& 
                     {"of", cut.sites},
                     {"share", cut.share()}});
   j["scene"] = {{"fluid_removed_by_obstacles", cuts}};
-  // Fluid removed outside the domain (README, "Fluid that leaves the domain is removed");
+  // Fluid removed outside the domain (docs/running.md, "Fluid that leaves the domain is removed");
   // particles.fluid counts the rest.
   j["removed"] = {{"fluid", r.n_fluid_removed},
                   {"mass", out.mass},
