@@ -2,7 +2,8 @@
 # Re-makes the README's picture, docs/images/dam_break_2d.png: the main job's fluid coloured by
 # velocity magnitude at t = 0, 0.35, 0.65 and 1 s. Runs the main job (scripts/run_dam_break.sh)
 # first if its output, out/dam_break_2d, is missing or incomplete; then renders with
-# scripts/render_views.py under xvfb-run (installing ParaView's pvpython and xvfb if missing).
+# scripts/render_views.sh (pvpython under xvfb-run; installing ParaView's pvpython and xvfb if
+# missing).
 # Usage: scripts/make_readme_picture.sh [--rerun]   (--rerun: run the main job again first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,13 +15,12 @@ fi
 step "installing ParaView's pvpython and xvfb" install.log bash scripts/install_deps.sh --with-paraview
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-echo "-- rendering $out with ParaView (xvfb-run -a pvpython scripts/render_views.py)"
+echo "-- rendering $out with ParaView (scripts/render_views.sh)"
 render() {
-  xvfb-run -a pvpython scripts/render_views.py "$out" --out "$tmp" --fields velocity \
+  bash scripts/render_views.sh "$out" --out "$tmp" --fields velocity \
     --times 0 0.35 0.65 1.0 > "$tmp/render.log" 2>&1
 }
-# One retry: an X server that another xvfb-run -a took at the same moment fails the first try.
-if ! render && ! render; then
+if ! render; then
   tail -n 20 "$tmp/render.log" >&2
   echo "make_readme_picture.sh: rendering failed (log above)" >&2
   exit 1

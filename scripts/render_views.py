@@ -1,10 +1,11 @@
 #!/usr/bin/env pvpython
 """Renders the standard views of a hybridsph run to PNG with ParaView.
 
-Usage (headless; Debian 12's ParaView 5.11 pvpython needs an X server, which xvfb-run gives it):
+Usage (headless, through scripts/render_views.sh, which starts pvpython under xvfb-run when
+there is no display; with one, pvpython runs it directly):
 
-    xvfb-run -a pvpython scripts/render_views.py OUTPUT_DIR [--out PNG_DIR] [--times T ...]
-                         [--count N] [--fields velocity,pressure] [--panel-width PX]
+    bash scripts/render_views.sh OUTPUT_DIR [--out PNG_DIR] [--times T ...]
+                                 [--count N] [--fields velocity,pressure] [--panel-width PX]
 
 OUTPUT_DIR is a run's output folder (it holds series.xmf, walls.xmf and snapshot_NNNNN.h5).
 For each field (default: velocity magnitude and pressure, those the run wrote) one PNG holds a
@@ -22,8 +23,7 @@ Writes PNG_DIR/velocity.png, PNG_DIR/pressure.png, ... (PNG_DIR defaults to OUTP
 a run's folder may hold it: --overwrite removes only the run's own files).
 
 Without an X server pvpython 5.11 segfaults at the first render (vtkXRenderWindowInteractor,
-XSync). Several `xvfb-run -a` started at the same moment (a parallel ctest, other users) can
-race for a display, and pvpython then aborts with "bad X server connection": run it again.
+XSync); render_views.sh says why it runs Xvfb with -noreset.
 """
 
 import argparse

@@ -15,5 +15,5 @@ mpirun -np 2 --oversubscribe build/release/hybridsph cases/dam_break_2d.yaml --o
   --overwrite "$@"
 echo
 echo "ParaView: open $out/series.xmf (fluid, all time steps) and $out/walls.xmf (tank walls);"
-echo "          headless: xvfb-run -a pvpython scripts/render_views.py $out"
+echo "          headless: bash scripts/render_views.sh $out   (PNG files in $out/views)"
 echo "Summary:  $out/summary.json"

@@ -58,3 +58,23 @@ else()
 endif()
 set_tests_properties(paraview_open_solver_run PROPERTIES
   LABELS paraview TIMEOUT 300 FIXTURES_REQUIRED paraview_solver)
+
+# The README's headless recipe on the same run: scripts/render_views.sh (pvpython under
+# xvfb-run -noreset: pvpython 5.11 needs an X server to render, even off screen, and segfaults
+# at the first render without one) draws the standard views to PNG, and check_png.py looks at
+# what came out. DISPLAY is unset so that the test takes the headless path wherever it runs.
+find_program(XVFB_RUN xvfb-run)
+set(PARAVIEW_VIEWS_DIR ${CMAKE_CURRENT_BINARY_DIR}/tiny_dam_break_views)
+if(PVPYTHON AND XVFB_RUN)
+  add_test(NAME paraview_render_views
+           COMMAND sh -c "rm -rf \"$3\" && env -u DISPLAY bash \"$2/scripts/render_views.sh\" \"$4\" --out \"$3\" && \"$1\" \"$5\" \"$3\" velocity.png pressure.png"
+                   sh ${PVPYTHON} ${PROJECT_SOURCE_DIR} ${PARAVIEW_VIEWS_DIR} ${PARAVIEW_RUN_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/check_png.py)
+else()
+  add_test(NAME paraview_render_views
+           COMMAND ${CMAKE_COMMAND} -E echo
+                   "FAILED: pvpython or xvfb-run not found; run scripts/install_deps.sh --with-paraview and re-run cmake")
+  set_tests_properties(paraview_render_views PROPERTIES FAIL_REGULAR_EXPRESSION "FAILED")
+endif()
+set_tests_properties(paraview_render_views PROPERTIES
+  LABELS paraview TIMEOUT 300 FIXTURES_REQUIRED paraview_solver)
