@@ -749,9 +749,17 @@ Case read_case(const YAML::Node& root, Reader& reader) {
   }
   if (auto o = m.get("output")) {
     Map om(*o, Names{"interval", "fields", "checkpoint_interval"});
-    if (auto x = om.get("interval")) c.output.interval = x->number(at_least(0));
-    if (auto x = om.get("checkpoint_interval"))
-      c.output.checkpoint_interval = x->number(at_least(0));
+    // An interval is counted in whole multiples up to time.end: at most 1e12 of them, the
+    // resolution of the run's time (what tells one snapshot time from the next).
+    auto interval = [&](const Value& x) {
+      const double value = x.number(at_least(0));
+      if (value > 0 && c.time.end / value > kMaxSteps)
+        x.fail("time.end / interval = " + number_text(c.time.end / value),
+               "0 or at least time.end / 1e12 (" + number_text(c.time.end / kMaxSteps) + ")");
+      return value;
+    };
+    if (auto x = om.get("interval")) c.output.interval = interval(*x);
+    if (auto x = om.get("checkpoint_interval")) c.output.checkpoint_interval = interval(*x);
     if (auto f = om.get("fields")) {
       const Names known = output_field_names();  // the snapshot table (io/fields.hpp)
       std::string expected = "a list of fields among " + join(known);

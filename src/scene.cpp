@@ -459,6 +459,17 @@ std::vector<std::string> resolved_warnings(const Case& c, const Resolved& r) {
                             "the run may diverge (the watchdog stops it); leave time.dt unset "
                             "for the CFL step"));
   }
+  // An interval below the first step cannot be kept: a snapshot (checkpoint) every step.
+  const std::pair<const char*, double> intervals[] = {
+      {"output.interval", c.output.interval},
+      {"output.checkpoint_interval", c.output.checkpoint_interval}};
+  for (const auto& [key, interval] : intervals) {
+    if (!(interval > 0 && interval < r.dt)) continue;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%.4g s is shorter than the run's first step (%.4g s)", interval,
+                  r.dt);
+    out.push_back(c.warning(key, buf, "one is written every step, not every interval"));
+  }
   return out;
 }
 

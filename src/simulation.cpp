@@ -14,6 +14,7 @@
 #include "hybridsph/scene.hpp"
 #include "hybridsph/timers.hpp"
 #include "methods/registry.hpp"
+#include "schedule.hpp"
 
 #include <fmt/format.h>
 
@@ -196,7 +197,7 @@ Diagnostics diagnose(MPI_Comm comm, const Particles<D>& p, const Case& c,
 struct LoopState {
   double time = 0.0;
   std::int64_t step = 0;
-  double next_output = 0.0;  ///< simulated time of the next snapshot
+  Schedule outputs;  ///< the snapshots: k × output.interval from k = 0
   double max_density_error = 0.0;
   /// Smallest distance of a fluid particle to a wall face and to a wall particle over the run
   /// [dx] (Diagnostics), and the time of the first.
@@ -210,8 +211,8 @@ struct LoopState {
   double max_energy_rise_time = 0.0;
   std::optional<Diagnostics> first;  ///< the state at t = 0 (drifts are measured against it)
   Diagnostics last{};
-  double next_checkpoint = 0.0;  ///< simulated time of the next checkpoint (checkpoint_interval)
-  int checkpoints = 0;           ///< index of the next checkpoint file
+  Schedule checkpoint_times;  ///< k × output.checkpoint_interval from k = 1
+  int checkpoints = 0;        ///< index of the next checkpoint file
   /// Fluid removed outside the domain (Simulation::remove_escaped()): how many particles, and
   /// the mass, momentum, kinetic, gravity and heat energy they carried when removed.
   std::int64_t removed = 0;
@@ -270,11 +271,12 @@ class Simulation {
     const auto& out = c.output.fields;
     if (std::find(out.begin(), out.end(), "neighbours") != out.end())
       particle_fields_ |= FieldSet{Field::Neighbours};
+    state_.outputs = Schedule(c.output.interval, 0);
+    state_.checkpoint_times = Schedule(c.output.checkpoint_interval, 1);
     if (options_.restart.empty())
       set_up_domain();
     else
       load_checkpoint(options_.restart);
-    if (state_.next_checkpoint == 0.0) state_.next_checkpoint = c.output.checkpoint_interval;
   }
 
   int run() {
@@ -421,7 +423,7 @@ class Simulation {
       }
       st.last = diag;
 
-      if (st.time + eps_t >= st.next_output || last) {
+      if (st.outputs.due(st.time, eps_t) || last) {
         timers_.time(t_out, [&] {
           if (particles_.has(Field::Neighbours))
             for (std::size_t i = 0; i < particles_.n_local; ++i)
@@ -432,9 +434,7 @@ class Simulation {
           if (!post_integrate) neighbours_.release_pairs();
           write_output(st.time, st.step);
         });
-        st.next_output = case_.output.interval > 0 ? st.next_output + case_.output.interval : t_end;
-        while (case_.output.interval > 0 && st.next_output <= st.time + eps_t)
-          st.next_output += case_.output.interval;
+        st.outputs.pass(st.time, eps_t);
       }
       if (last) {
         record_counters();
@@ -466,10 +466,9 @@ class Simulation {
       const bool ends =
           st.time + eps_t >= t_end || (case_.time.max_steps > 0 && st.step >= case_.time.max_steps);
       bool interval_due = false;
-      if (case_.output.checkpoint_interval > 0 && st.time + eps_t >= st.next_checkpoint) {
+      if (st.checkpoint_times.due(st.time, eps_t)) {
         interval_due = true;
-        while (st.next_checkpoint <= st.time + eps_t)
-          st.next_checkpoint += case_.output.checkpoint_interval;
+        st.checkpoint_times.pass(st.time, eps_t);
       }
       if (request == kStopSignal || (!ends && (interval_due || request == kWallClockDue))) {
         std::filesystem::path file;
@@ -604,6 +603,13 @@ class Simulation {
             {"heat", exact(d.heat)},
             {"max_density_error", exact(d.max_density_error)}};
   }
+  /// A schedule from a checkpoint's state: its count, or for a checkpoint written before the
+  /// counts, the count of the next due time it stored.
+  static Schedule restored_schedule(const nlohmann::json& state, const char* count_key,
+                                    const char* time_key, double interval) {
+    if (state.contains(count_key)) return Schedule(interval, json_int(state.at(count_key)));
+    return Schedule(interval, Schedule::count_of(exact(state.at(time_key)), interval));
+  }
   static Diagnostics diagnostics_of(const nlohmann::json& j) {
     Diagnostics d;
     d.mass = exact(j.at("mass"));
@@ -624,8 +630,8 @@ class Simulation {
     nlohmann::json state;
     state["time"] = exact(st.time);
     state["step"] = st.step;
-    state["next_output"] = exact(st.next_output);
-    state["next_checkpoint"] = exact(st.next_checkpoint);
+    state["output_count"] = st.outputs.count();
+    state["checkpoint_count"] = st.checkpoint_times.count();
     state["checkpoints"] = st.checkpoints;
     state["max_density_error"] = exact(st.max_density_error);
     state["min_wall_distance"] = exact(st.min_wall_distance);
@@ -734,8 +740,9 @@ class Simulation {
       st.time = exact(state.at("time"));
       st.step = json_int(state.at("step"));
       restart_step_ = st.step;
-      st.next_output = exact(state.at("next_output"));
-      st.next_checkpoint = exact(state.at("next_checkpoint"));
+      st.outputs = restored_schedule(state, "output_count", "next_output", case_.output.interval);
+      st.checkpoint_times = restored_schedule(state, "checkpoint_count", "next_checkpoint",
+                                              case_.output.checkpoint_interval);
       st.checkpoints = static_cast<int>(json_int(state.at("checkpoints")));
       st.max_density_error = exact(state.at("max_density_error"));
       if (state.contains("min_wall_distance")) {  // checkpoints from before issue 10: absent

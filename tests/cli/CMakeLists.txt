@@ -55,3 +55,13 @@ add_test(NAME cli_reports
                  --ranks 2 -- ${HYBRIDSPH_MPIEXEC})
 set_tests_properties(cli_reports PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
                                             PROCESSORS 2 TIMEOUT 300)
+
+# What a run must survive or refuse cleanly: output and checkpoint schedules that cannot stall,
+# damaged or foreign checkpoints, two runs in one folder, a read-only folder, a case file that is
+# not a regular file. Each run has its own short timeout. See check_survival.py.
+add_test(NAME cli_survival
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_survival.py
+                 --binary $<TARGET_FILE:hybridsph> --case ${CMAKE_CURRENT_SOURCE_DIR}/good.yaml
+                 --ranks 2 -- ${HYBRIDSPH_MPIEXEC})
+set_tests_properties(cli_survival PROPERTIES LABELS cli ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
+                                             PROCESSORS 2 TIMEOUT 300)
