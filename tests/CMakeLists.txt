@@ -18,7 +18,7 @@ target_link_libraries(hybridsph_oracles PRIVATE hybridsph_warnings)
 add_test(NAME solver_without_oracles
          COMMAND sh -c "! nm -C \"$1\" \"$2\" | grep 'hybridsph::riemann'" sh
                  $<TARGET_FILE:hybridsph_core> $<TARGET_FILE:hybridsph>)
-set_tests_properties(solver_without_oracles PROPERTIES LABELS unit)
+set_tests_properties(solver_without_oracles PROPERTIES LABELS unit TIMEOUT 60)
 
 # Serial unit tests: one binary, every test discovered by ctest. Label: unit.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
@@ -27,7 +27,7 @@ target_link_libraries(unit_tests PRIVATE hybridsph_core hybridsph_oracles hybrid
                                          GTest::gtest)
 target_compile_definitions(unit_tests PRIVATE HYBRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
-                     DISCOVERY_TIMEOUT 30)
+                                          TIMEOUT 600 DISCOVERY_TIMEOUT 30)
 
 # MPI tests: tests/mpi/test_NAME.cpp becomes one binary run on 1, 2 and 3 ranks (the rank
 # independence test also on 4 and 8). Label: mpi.

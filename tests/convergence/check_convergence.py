@@ -14,6 +14,7 @@ which scripts/atlas.py uses too; the Riemann solver there is checked against the
 data/reference/README.md before any comparison.
 """
 import argparse
+import json
 import math
 import os
 import shutil
@@ -48,6 +49,45 @@ def order(h, e):
     return sphrun.fit_order(h, e)
 
 
+def errors(args, key, n, compute):
+    """The errors of the n runs of `key` (compute(i): run i's error, None if it failed), or None.
+
+    A check split over ctest entries (tests/convergence/CMakeLists.txt): --run I computes run I
+    only, stores its error in --results DIR (if given) and returns None (no comparison in this
+    part); --results DIR without --run reads every run's error from DIR. Otherwise all are
+    computed here."""
+    path = lambda i: os.path.join(args.results, f"{key}_{i}.json")  # noqa: E731
+    if args.run is not None:
+        if args.results:
+            os.makedirs(args.results, exist_ok=True)
+            if os.path.exists(path(args.run)):
+                os.remove(path(args.run))
+        if args.run >= n:
+            check(False, f"{key}: --run {args.run}, but only {n} runs")
+            return None
+        e = compute(args.run)
+        if e is not None and args.results:
+            with open(path(args.run), "w") as f:
+                json.dump({"error": e}, f)
+        return None
+    out = []
+    for i in range(n):
+        if args.results:
+            try:
+                with open(path(i)) as f:
+                    out.append(json.load(f)["error"])
+                continue
+            except (OSError, ValueError, KeyError):
+                check(False, f"{key}: no error of run {i} in {args.results} (its entry failed or "
+                      "did not run)")
+                return None
+        e = compute(i)
+        if e is None:
+            return None
+        out.append(e)
+    return out
+
+
 # Sod -------------------------------------------------------------------------------------------
 # Bound: observed order >= 0.8 in L1(rho) for the classical flavour (issue 11, "Sod L1 falls with
 # resolution at an observed order of at least 0.8"). For scale: the SWIFT/SPHENIX anchor of the
@@ -60,16 +100,21 @@ SOD_MIN_ORDER = 0.8
 def sod(args, tmp):
     P = __import__("atlas").Sod(argparse.Namespace(quick=not args.full))
     ks = [1, 2, 4, 8] if args.full else [1, 2, 4]
-    errs = []
-    for k in ks:
+
+    def compute(i):
+        k = ks[i]
         case, sets = P.case_and_sets(k, tmp)
         r = run(args, case, sets + ["method.flavour=classical"], tmp)
         if r is None:
-            return
+            return None
         e, _ = P.metrics(r, k)
-        errs.append(e)
         print(f"  k = {k}: L1(rho) = {e:.4g} (anchor {P.anchor[k]:.3g})")
         sphrun.cleanup(r)
+        return e
+
+    errs = errors(args, "sod", len(ks), compute)
+    if errs is None:
+        return
     p = order([1 / k for k in ks], errs)
     check(all(b < a for a, b in zip(errs, errs[1:])), f"Sod L1 falls at every refinement: {errs}")
     check(p >= SOD_MIN_ORDER, f"Sod observed order {p:.3f} >= {SOD_MIN_ORDER} (issue 11)")
@@ -84,16 +129,20 @@ def sod(args, tmp):
 def hydrostatic(args, tmp):
     P = __import__("atlas").Tank(argparse.Namespace(quick=not args.full))
     for method in args.methods.split(","):
-        errs = []
-        for dx in P.resolutions():
+        def compute(i):
+            dx = P.resolutions()[i]
             case, sets = P.case_and_sets(dx, tmp)
             r = run(args, case, sets + sphrun.LIQUID[method], tmp)
             if r is None:
-                return
+                return None
             e, _ = P.metrics(r, dx)
-            errs.append(e)
             print(f"  {method} dx = {dx:.4g}: rms pressure error / (rho0 g H) = {e:.4g}")
             sphrun.cleanup(r)
+            return e
+
+        errs = errors(args, f"hydrostatic_{method}", len(P.resolutions()), compute)
+        if errs is None:
+            continue
         seq = (" -> ".join(f"{e:.3g}" for e in errs)
                + f" (order {order(P.resolutions(), errs):.2f})")
         if args.known_failure:
@@ -117,16 +166,20 @@ def hydrostatic(args, tmp):
 def taylor_green(args, tmp):
     P = __import__("atlas").TaylorGreen(argparse.Namespace(quick=not args.full))
     for method in args.methods.split(","):
-        errs = []
-        for n in P.resolutions():
+        def compute(i):
+            n = P.resolutions()[i]
             case, sets = P.case_and_sets(n, tmp)
             r = run(args, case, sets + sphrun.LIQUID[method] + P.extra_sets(method), tmp)
             if r is None:
-                return
+                return None
             e, ex = P.metrics(r, n)
-            errs.append(e)
             print(f"  {method} {n} x {n}: A = {ex['A']:.4g}, exact {ex['A_exact']:.4g}, error {e:.4g}")
             sphrun.cleanup(r)
+            return e
+
+        errs = errors(args, f"taylor_green_{method}", len(P.resolutions()), compute)
+        if errs is None:
+            continue
         check(all(b < a for a, b in zip(errs, errs[1:])),
               f"Taylor-Green decay error of {method} falls at every refinement: "
               + " -> ".join(f"{e:.3g}" for e in errs))
@@ -152,22 +205,27 @@ def density_targets(args, tmp):
              (os.path.join(ROOT, "cases", "hydrostatic_2d.yaml"),
               [f"resolution.dx={0.5 / 15 if not args.full else 0.5 / 40!r}", f"time.end={0.3 if not args.full else 2.0}",
                "output.interval=0"])]
-    for method, targets in TARGETS.items():
-        for case, sets in cases:
-            r = run(args, case, sets + sphrun.LIQUID[method], tmp)
-            if r is None:
+    runs = [(method, targets, case, sets) for method, targets in TARGETS.items()
+            for case, sets in cases]
+    if args.run is not None and args.run >= len(runs):
+        check(False, f"density_targets: --run {args.run}, but only {len(runs)} runs")
+    for i, (method, targets, case, sets) in enumerate(runs):
+        if args.run is not None and i != args.run:
+            continue
+        r = run(args, case, sets + sphrun.LIQUID[method], tmp)
+        if r is None:
+            continue
+        c = r.summary["counters"]
+        for key, target in targets.items():
+            if key not in c:
+                check(False, f"{method} on {os.path.basename(case)}: no counter {key} in summary.json")
                 continue
-            c = r.summary["counters"]
-            for key, target in targets.items():
-                if key not in c:
-                    check(False, f"{method} on {os.path.basename(case)}: no counter {key} in summary.json")
-                    continue
-                check(c[key]["max"] <= target,
-                      f"{method} on {os.path.basename(case)}: {key} max over {r.summary['steps']} steps "
-                      f"{c[key]['max']:.3g} <= target {target:g} (mean {c[key]['mean']:.3g})")
-            its = {k: v["max"] for k, v in c.items() if "iterations" in k}
-            print(f"  iterations (max per step): {its}")
-            sphrun.cleanup(r)
+            check(c[key]["max"] <= target,
+                  f"{method} on {os.path.basename(case)}: {key} max over {r.summary['steps']} steps "
+                  f"{c[key]['max']:.3g} <= target {target:g} (mean {c[key]['mean']:.3g})")
+        its = {k: v["max"] for k, v in c.items() if "iterations" in k}
+        print(f"  iterations (max per step): {its}")
+        sphrun.cleanup(r)
 
 
 def main():
@@ -176,6 +234,10 @@ def main():
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--binary", required=True)
     ap.add_argument("--methods", default="wcsph")
+    ap.add_argument("--run", type=int, help="run only the I-th run of the check (a split check's "
+                    "part; with --results, its error is stored there)")
+    ap.add_argument("--results", help="a split check's errors, one file per run: written by "
+                    "--run, read by the comparison (no --run)")
     ap.add_argument("--known-failure", nargs=2, type=float, metavar=("LO", "HI"),
                     help="hydrostatic, a registered known failure (tests/CMakeLists.txt): assert "
                     "the largest ratio of an error to the coarser one's in [LO, HI] instead of "

@@ -37,6 +37,7 @@
 #include "hybridsph/simulation.hpp"
 #include "support/known_divergence.hpp"
 #include "support/known_failure.hpp"
+#include "support/mpi_checks.hpp"
 #include "support/reference.hpp"
 #include "support/run_support.hpp"
 
@@ -62,6 +63,7 @@ using testing::Band;
 using testing::in_band;
 using testing::json_number;
 using testing::known_failure_mode;
+using testing::on_rank0;
 using testing::read_text;
 using testing::run_in_temp_dir;
 
@@ -250,43 +252,42 @@ void slosh_period(double dx, double end, const std::string& name) {
         c, "liquid_slosh", "[liquid] " + method_label() + " slosh dx " + std::to_string(dx), *band);
   const auto dir = run_in_temp_dir(c, "liquid_slosh");
   ASSERT_FALSE(dir.empty()) << "the run failed";
-  // Checks in a lambda: a failed ASSERT leaves it, never the barrier below.
-  if (rank() == 0)
-    [&] {
-      const int n = snapshot_count(dir);
-      std::vector<double> t, xc;
-      for (int s = 0; s < n; ++s) {
-        const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
-        const auto& x = snap.field("position");
-        double sum = 0.0;
-        for (std::int64_t i = 0; i < snap.count; ++i) sum += x[3 * i];
-        t.push_back(snap.time);
-        xc.push_back(sum / static_cast<double>(snap.count) - 1.0);  // W / 2 = 1 m
-      }
-      std::vector<double> crossings;
-      for (std::size_t s = 1; s < t.size(); ++s)
-        if ((xc[s - 1] > 0) != (xc[s] > 0))
-          crossings.push_back(t[s - 1] + (t[s] - t[s - 1]) * xc[s - 1] / (xc[s - 1] - xc[s]));
-      const double T_lin = linear_period(2.0, 0.5);
-      const double T = crossings.size() >= 3 ? crossings[2] - crossings[0] : NAN;
-      double xmin = 0.0;
-      for (double v : xc) xmin = std::min(xmin, v);
-      // the smallest offset over the run as a fraction of the initial one (negative once the
-      // centroid crossed the middle; near 1 for an elastic solid, which keeps its tilt)
-      const double kept = *std::min_element(xc.begin(), xc.end()) / xc.front();
-      std::cout << "[liquid] " << method_label() << " slosh dx " << dx << ": centroid offset "
-                << xc.front() << " m at t = 0, lowest " << xmin << " m (smallest offset / initial "
-                << kept << "); " << crossings.size() << " crossings; period " << T
-                << " s vs linear theory " << T_lin << " s (error " << (T - T_lin) / T_lin << "); "
-                << clamp_record(dir) << "\n";
-      if (const auto band = known_band(name + "_kept")) {
-        EXPECT_PRED_FORMAT2(in_band, kept, *band) << "the surface did not slosh";
-        return;
-      }
-      ASSERT_GE(crossings.size(), 3u)
-          << "the surface did not slosh (an elastic solid keeps its tilt)";
-      EXPECT_LT(std::abs(T - T_lin) / T_lin, 0.05);
-    }();
+  // rank 0's checks (tests/support/mpi_checks.hpp): a failed ASSERT never skips the barrier
+  on_rank0([&] {
+    const int n = snapshot_count(dir);
+    std::vector<double> t, xc;
+    for (int s = 0; s < n; ++s) {
+      const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
+      const auto& x = snap.field("position");
+      double sum = 0.0;
+      for (std::int64_t i = 0; i < snap.count; ++i) sum += x[3 * i];
+      t.push_back(snap.time);
+      xc.push_back(sum / static_cast<double>(snap.count) - 1.0);  // W / 2 = 1 m
+    }
+    std::vector<double> crossings;
+    for (std::size_t s = 1; s < t.size(); ++s)
+      if ((xc[s - 1] > 0) != (xc[s] > 0))
+        crossings.push_back(t[s - 1] + (t[s] - t[s - 1]) * xc[s - 1] / (xc[s - 1] - xc[s]));
+    const double T_lin = linear_period(2.0, 0.5);
+    const double T = crossings.size() >= 3 ? crossings[2] - crossings[0] : NAN;
+    double xmin = 0.0;
+    for (double v : xc) xmin = std::min(xmin, v);
+    // the smallest offset over the run as a fraction of the initial one (negative once the
+    // centroid crossed the middle; near 1 for an elastic solid, which keeps its tilt)
+    const double kept = *std::min_element(xc.begin(), xc.end()) / xc.front();
+    std::cout << "[liquid] " << method_label() << " slosh dx " << dx << ": centroid offset "
+              << xc.front() << " m at t = 0, lowest " << xmin << " m (smallest offset / initial "
+              << kept << "); " << crossings.size() << " crossings; period " << T
+              << " s vs linear theory " << T_lin << " s (error " << (T - T_lin) / T_lin << "); "
+              << clamp_record(dir) << "\n";
+    if (const auto band = known_band(name + "_kept")) {
+      EXPECT_PRED_FORMAT2(in_band, kept, *band) << "the surface did not slosh";
+      return;
+    }
+    ASSERT_GE(crossings.size(), 3u)
+        << "the surface did not slosh (an elastic solid keeps its tilt)";
+    EXPECT_LT(std::abs(T - T_lin) / T_lin, 0.05);
+  });
   if (rank() == 0) std::filesystem::remove_all(dir);
   MPI_Barrier(MPI_COMM_WORLD);
 }
@@ -304,29 +305,28 @@ TEST(Liquid, ViscousSloshLevels) {
   const Case c = tank_case(method_overrides(), dx, 3.0, 0.5, true);
   const auto dir = run_in_temp_dir(c, "liquid_viscous_slosh");
   ASSERT_FALSE(dir.empty()) << "the run failed";
-  // Checks in a lambda: a failed ASSERT leaves it, never the barrier below.
-  if (rank() == 0)
-    [&] {
-      const auto snap = read_snapshot(dir / snapshot_name(snapshot_count(dir) - 1), "fluid");
-      const auto& x = snap.field("position");
-      const int bins = 20;  // 0.1 m each, >= 2 dx
-      std::vector<double> top(bins, -1e300);
-      for (std::int64_t i = 0; i < snap.count; ++i) {
-        const int b = std::clamp(static_cast<int>(x[3 * i] / (2.0 / bins)), 0, bins - 1);
-        top[b] = std::max(top[b], x[3 * i + 1]);
-      }
-      const auto [lo, hi] = std::minmax_element(top.begin(), top.end());
-      const double range = *hi - *lo;
-      // first and last bin: the surface height against the walls
-      const double tilt = std::atan((top.back() - top.front()) / 1.9) * 180.0 / std::numbers::pi;
-      std::cout << "[liquid] " << method_label() << " viscous slosh (nu 0.2) at t = " << snap.time
-                << ": surface range " << range << " m (" << range / dx << " dx), tilt " << tilt
-                << " deg; " << clamp_record(dir) << "\n";
-      if (const auto band = known_band("viscous_range_dx"))
-        EXPECT_PRED_FORMAT2(in_band, range / dx, *band);
-      else
-        EXPECT_LE(range, 2.0 * dx);
-    }();
+  // rank 0's checks (tests/support/mpi_checks.hpp): a failed ASSERT never skips the barrier
+  on_rank0([&] {
+    const auto snap = read_snapshot(dir / snapshot_name(snapshot_count(dir) - 1), "fluid");
+    const auto& x = snap.field("position");
+    const int bins = 20;  // 0.1 m each, >= 2 dx
+    std::vector<double> top(bins, -1e300);
+    for (std::int64_t i = 0; i < snap.count; ++i) {
+      const int b = std::clamp(static_cast<int>(x[3 * i] / (2.0 / bins)), 0, bins - 1);
+      top[b] = std::max(top[b], x[3 * i + 1]);
+    }
+    const auto [lo, hi] = std::minmax_element(top.begin(), top.end());
+    const double range = *hi - *lo;
+    // first and last bin: the surface height against the walls
+    const double tilt = std::atan((top.back() - top.front()) / 1.9) * 180.0 / std::numbers::pi;
+    std::cout << "[liquid] " << method_label() << " viscous slosh (nu 0.2) at t = " << snap.time
+              << ": surface range " << range << " m (" << range / dx << " dx), tilt " << tilt
+              << " deg; " << clamp_record(dir) << "\n";
+    if (const auto band = known_band("viscous_range_dx"))
+      EXPECT_PRED_FORMAT2(in_band, range / dx, *band);
+    else
+      EXPECT_LE(range, 2.0 * dx);
+  });
   if (rank() == 0) std::filesystem::remove_all(dir);
   MPI_Barrier(MPI_COMM_WORLD);
 }
@@ -365,74 +365,73 @@ void dam_break(const std::vector<std::string>& set, double T_lo, double T_hi, bo
                                     *band);
   const auto dir = run_in_temp_dir(c, "liquid_dam");
   ASSERT_FALSE(dir.empty()) << "the run failed (blew up?)";
-  // Checks in a lambda: a failed ASSERT leaves it, never the barrier below.
-  if (rank() == 0)
-    [&] {
-      const auto mm = martin_moyce();
-      ASSERT_GT(mm.size(), 10u) << "reference data missing";
-      const double scale = std::sqrt(2.0 * kG / 1.0);  // T = t sqrt(2 g / a), a = 1 m
-      const int n = snapshot_count(dir);
-      DamResult res;
-      double max_power = 0.0, max_elastic = 0.0, Z_hi = NAN;
-      int checked = 0;
-      std::ostringstream series;
-      for (int s = 0; s < n; ++s) {
-        const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
-        const auto& x = snap.field("position");
-        const auto& v = snap.field("velocity");
-        const auto& a = snap.field("acceleration");
-        const auto& rho = snap.field("density");
-        const auto& p = snap.field("pressure");
-        double front = 0.0, power = 0.0, elastic = 0.0;
-        const double m = r.fluid_mass / static_cast<double>(r.n_fluid);
-        for (std::int64_t i = 0; i < snap.count; ++i) {
-          if (x[3 * i + 1] < 0.05) front = std::max(front, x[3 * i]);
-          for (int k = 0; k < 3; ++k) power += m * a[3 * i + k] * v[3 * i + k];
-          const double eps = (rho[i] - c.material.rho0) / c.material.rho0;
-          elastic += m * std::max(p[i], 0.0) * std::max(eps, 0.0) / c.material.rho0;
-        }
-        max_power = std::max(max_power, std::abs(power));
-        max_elastic = std::max(max_elastic, elastic);
-        const double T = snap.time * scale;
-        if (T >= T_lo - 1e-9 && T <= T_hi + 1e-9) {
-          const double Zmm = interpolate(mm, T);
-          const double err = front / Zmm - 1.0;
-          ++checked;
-          if (std::abs(err) > std::abs(res.worst)) {
-            res.worst = err;
-            res.at_worst = T;
-          }
-          if (s % 5 == 0 || T >= T_hi - 0.05)
-            series << " T " << T << " Z " << front << " (" << Zmm << ")";
-          Z_hi = front;
-        }
+  // rank 0's checks (tests/support/mpi_checks.hpp): a failed ASSERT never skips the barrier
+  on_rank0([&] {
+    const auto mm = martin_moyce();
+    ASSERT_GT(mm.size(), 10u) << "reference data missing";
+    const double scale = std::sqrt(2.0 * kG / 1.0);  // T = t sqrt(2 g / a), a = 1 m
+    const int n = snapshot_count(dir);
+    DamResult res;
+    double max_power = 0.0, max_elastic = 0.0, Z_hi = NAN;
+    int checked = 0;
+    std::ostringstream series;
+    for (int s = 0; s < n; ++s) {
+      const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
+      const auto& x = snap.field("position");
+      const auto& v = snap.field("velocity");
+      const auto& a = snap.field("acceleration");
+      const auto& rho = snap.field("density");
+      const auto& p = snap.field("pressure");
+      double front = 0.0, power = 0.0, elastic = 0.0;
+      const double m = r.fluid_mass / static_cast<double>(r.n_fluid);
+      for (std::int64_t i = 0; i < snap.count; ++i) {
+        if (x[3 * i + 1] < 0.05) front = std::max(front, x[3 * i]);
+        for (int k = 0; k < 3; ++k) power += m * a[3 * i + k] * v[3 * i + k];
+        const double eps = (rho[i] - c.material.rho0) / c.material.rho0;
+        elastic += m * std::max(p[i], 0.0) * std::max(eps, 0.0) / c.material.rho0;
       }
-      const std::string json = read_text(dir / "summary.json");
-      const double e0 = json_number(json, "energy", "initial_total");
-      const double e1 = json_number(json, "energy", "total");
-      const double heat = json_number(json, "energy", "heat");
-      const double kin = json_number(json, "energy", "kinetic");
-      const double steps = json_number(json, "", "steps");
-      const double wall = json_number(json, "", "wall_seconds");
-      const double bound = 2.0 * r.dt * max_power + max_elastic;
-      std::cout << "[liquid] " << method_label() << " " << tag << ": front" << series.str()
-                << "; worst |Z/Z_MM - 1| " << res.worst << " at T " << res.at_worst << " over "
-                << checked << " snapshots; Z at T_hi " << Z_hi << "; energy E0 " << e0
-                << " J E_end " << e1 << " J (heat " << heat << " J, kinetic " << kin << " J), rise "
-                << e1 - e0 << " J vs bound 2 dt max|P| + E_el = " << bound << " J; steps " << steps
-                << ", wall " << wall << " s, " << (r.n_fluid + r.n_wall) * steps / wall
-                << " particle-steps/s; " << clamp_record(dir) << "\n";
-      EXPECT_GT(checked, 0);
-      if (const auto band = known_band(name + "_front"))
-        EXPECT_PRED_FORMAT2(in_band, res.worst, *band) << "signed worst Z / Z_MM - 1";
-      else
-        EXPECT_LE(std::abs(res.worst), 0.15) << "surge front vs Martin & Moyce (1952)";
-      if (!energy) return;
-      if (const auto band = known_band(name + "_energy"))
-        EXPECT_PRED_FORMAT2(in_band, (e1 - e0) / std::abs(e0), *band) << "(E_end - E0) / |E0|";
-      else
-        EXPECT_LE(e1 - e0, bound) << "energy rose above the bound of docs/method.md";
-    }();
+      max_power = std::max(max_power, std::abs(power));
+      max_elastic = std::max(max_elastic, elastic);
+      const double T = snap.time * scale;
+      if (T >= T_lo - 1e-9 && T <= T_hi + 1e-9) {
+        const double Zmm = interpolate(mm, T);
+        const double err = front / Zmm - 1.0;
+        ++checked;
+        if (std::abs(err) > std::abs(res.worst)) {
+          res.worst = err;
+          res.at_worst = T;
+        }
+        if (s % 5 == 0 || T >= T_hi - 0.05)
+          series << " T " << T << " Z " << front << " (" << Zmm << ")";
+        Z_hi = front;
+      }
+    }
+    const std::string json = read_text(dir / "summary.json");
+    const double e0 = json_number(json, "energy", "initial_total");
+    const double e1 = json_number(json, "energy", "total");
+    const double heat = json_number(json, "energy", "heat");
+    const double kin = json_number(json, "energy", "kinetic");
+    const double steps = json_number(json, "", "steps");
+    const double wall = json_number(json, "", "wall_seconds");
+    const double bound = 2.0 * r.dt * max_power + max_elastic;
+    std::cout << "[liquid] " << method_label() << " " << tag << ": front" << series.str()
+              << "; worst |Z/Z_MM - 1| " << res.worst << " at T " << res.at_worst << " over "
+              << checked << " snapshots; Z at T_hi " << Z_hi << "; energy E0 " << e0 << " J E_end "
+              << e1 << " J (heat " << heat << " J, kinetic " << kin << " J), rise " << e1 - e0
+              << " J vs bound 2 dt max|P| + E_el = " << bound << " J; steps " << steps << ", wall "
+              << wall << " s, " << (r.n_fluid + r.n_wall) * steps / wall << " particle-steps/s; "
+              << clamp_record(dir) << "\n";
+    EXPECT_GT(checked, 0);
+    if (const auto band = known_band(name + "_front"))
+      EXPECT_PRED_FORMAT2(in_band, res.worst, *band) << "signed worst Z / Z_MM - 1";
+    else
+      EXPECT_LE(std::abs(res.worst), 0.15) << "surge front vs Martin & Moyce (1952)";
+    if (!energy) return;
+    if (const auto band = known_band(name + "_energy"))
+      EXPECT_PRED_FORMAT2(in_band, (e1 - e0) / std::abs(e0), *band) << "(E_end - E0) / |E0|";
+    else
+      EXPECT_LE(e1 - e0, bound) << "energy rose above the bound of docs/method.md";
+  });
   if (rank() == 0) std::filesystem::remove_all(dir);
   MPI_Barrier(MPI_COMM_WORLD);
 }
@@ -460,90 +459,88 @@ TEST(Liquid, HydrostaticTank) {
       with(method_overrides(), {"resolution.dx=0.025", "time.end=2.0", "output.interval=0.01"}));
   const auto dir = run_in_temp_dir(c, "liquid_tank");
   ASSERT_FALSE(dir.empty()) << "the run failed";
-  // Checks in a lambda: a failed ASSERT leaves it, never the barrier below.
-  if (rank() == 0)
-    [&] {
-      const double eta = 0.01, rho0 = c.material.rho0;  // eta: the paper's 1 % (docs/paper.md)
-      const double support = c.kernel.support * c.dx;
-      const int n = snapshot_count(dir);
-      std::vector<double> y, rho, p;
-      int samples = 0;
-      double time = 0.0, x_lo = 1e300, x_hi = -1e300, y_lo = 1e300;
-      for (int s = 0; s < n; ++s) {
-        const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
-        if (snap.time < 1.5 - 1e-9) continue;
-        const auto& xs = snap.field("position");
-        const auto& rs = snap.field("density");
-        const auto& ps = snap.field("pressure");
-        y.resize(snap.count, 0.0);
-        rho.resize(snap.count, 0.0);
-        p.resize(snap.count, 0.0);
-        for (std::int64_t i = 0; i < snap.count; ++i) {
-          y[i] += xs[3 * i + 1];
-          rho[i] += rs[i];
-          p[i] += ps[i];
-          x_lo = std::min(x_lo, xs[3 * i]);
-          x_hi = std::max(x_hi, xs[3 * i]);
-          y_lo = std::min(y_lo, xs[3 * i + 1]);
-        }
-        ++samples;
-        time = snap.time;
+  // rank 0's checks (tests/support/mpi_checks.hpp): a failed ASSERT never skips the barrier
+  on_rank0([&] {
+    const double eta = 0.01, rho0 = c.material.rho0;  // eta: the paper's 1 % (docs/paper.md)
+    const double support = c.kernel.support * c.dx;
+    const int n = snapshot_count(dir);
+    std::vector<double> y, rho, p;
+    int samples = 0;
+    double time = 0.0, x_lo = 1e300, x_hi = -1e300, y_lo = 1e300;
+    for (int s = 0; s < n; ++s) {
+      const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
+      if (snap.time < 1.5 - 1e-9) continue;
+      const auto& xs = snap.field("position");
+      const auto& rs = snap.field("density");
+      const auto& ps = snap.field("pressure");
+      y.resize(snap.count, 0.0);
+      rho.resize(snap.count, 0.0);
+      p.resize(snap.count, 0.0);
+      for (std::int64_t i = 0; i < snap.count; ++i) {
+        y[i] += xs[3 * i + 1];
+        rho[i] += rs[i];
+        p[i] += ps[i];
+        x_lo = std::min(x_lo, xs[3 * i]);
+        x_hi = std::max(x_hi, xs[3 * i]);
+        y_lo = std::min(y_lo, xs[3 * i + 1]);
       }
-      ASSERT_GT(samples, 10);
-      for (std::size_t i = 0; i < y.size(); ++i) {
-        y[i] /= samples;
-        rho[i] /= samples;
-        p[i] /= samples;
+      ++samples;
+      time = snap.time;
+    }
+    ASSERT_GT(samples, 10);
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      y[i] /= samples;
+      rho[i] /= samples;
+      p[i] /= samples;
+    }
+    double top = -1e300;
+    for (double yi : y) top = std::max(top, yi);
+    double max_compression = -1e300, max_interior = 0.0, p_bottom = 0.0, y_bottom = 0.0;
+    int n_bottom = 0;
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      const double err = (rho[i] - rho0) / rho0;
+      max_compression = std::max(max_compression, err);
+      if (y[i] < top - support) max_interior = std::max(max_interior, std::abs(err));
+      if (y[i] < 2.0 * c.dx) {
+        p_bottom += p[i];
+        y_bottom += y[i];
+        ++n_bottom;
       }
-      double top = -1e300;
-      for (double yi : y) top = std::max(top, yi);
-      double max_compression = -1e300, max_interior = 0.0, p_bottom = 0.0, y_bottom = 0.0;
-      int n_bottom = 0;
-      for (std::size_t i = 0; i < y.size(); ++i) {
-        const double err = (rho[i] - rho0) / rho0;
-        max_compression = std::max(max_compression, err);
-        if (y[i] < top - support) max_interior = std::max(max_interior, std::abs(err));
-        if (y[i] < 2.0 * c.dx) {
-          p_bottom += p[i];
-          y_bottom += y[i];
-          ++n_bottom;
-        }
-      }
-      ASSERT_GT(n_bottom, 0);
-      p_bottom /= n_bottom;
-      y_bottom /= n_bottom;
-      // rho0 g (H - y) with H = M / (rho0 W), the depth of the tank's mass at rest density: by
-      // momentum balance the pressure at y_b carries the weight above it, g (M / W - rho0 y_b)
-      // (to the 0.5 % compression). The top particle's centre lies about dx/2 below that surface.
-      const Resolved r = resolve(c);
-      const double W = c.domain.hi[0] - c.domain.lo[0];
-      const double H = r.fluid_mass / (rho0 * W);
-      const double p_ref = rho0 * kG * (H - y_bottom);
-      std::cout << "[liquid] " << method_label() << " hydrostatic tank (H " << H
-                << " m, top particle " << top << " m), mean over [1.5, " << time
-                << "] s: max compression " << max_compression << ", interior max |rho - rho0|/rho0 "
-                << max_interior << ", bottom pressure " << p_bottom << " Pa vs rho0 g (H - y) "
-                << p_ref << " Pa (error " << (p_bottom - p_ref) / p_ref << "); "
-                << clamp_record(dir) << "\n";
-      if (const auto band = known_band("tank_compression"))
-        EXPECT_PRED_FORMAT2(in_band, max_compression, *band);
-      else
-        EXPECT_LE(max_compression, eta);
-      if (const auto band = known_band("tank_interior"))
-        EXPECT_PRED_FORMAT2(in_band, max_interior, *band);
-      else
-        EXPECT_LE(max_interior, eta);
-      if (const auto band = known_band("tank_bottom"))
-        EXPECT_PRED_FORMAT2(in_band, (p_bottom - p_ref) / p_ref, *band);
-      else
-        EXPECT_LT(std::abs(p_bottom - p_ref) / p_ref, 0.05);
-      // The walls are boundary particles outside the domain box: a fluid particle beyond a face
-      // has entered the wall.
-      const bool inside =
-          x_lo >= c.domain.lo[0] && x_hi <= c.domain.hi[0] && y_lo >= c.domain.lo[1];
-      EXPECT_TRUE(inside) << "a fluid particle left the tank: x in [" << x_lo << ", " << x_hi
-                          << "], y >= " << y_lo;
-    }();
+    }
+    ASSERT_GT(n_bottom, 0);
+    p_bottom /= n_bottom;
+    y_bottom /= n_bottom;
+    // rho0 g (H - y) with H = M / (rho0 W), the depth of the tank's mass at rest density: by
+    // momentum balance the pressure at y_b carries the weight above it, g (M / W - rho0 y_b)
+    // (to the 0.5 % compression). The top particle's centre lies about dx/2 below that surface.
+    const Resolved r = resolve(c);
+    const double W = c.domain.hi[0] - c.domain.lo[0];
+    const double H = r.fluid_mass / (rho0 * W);
+    const double p_ref = rho0 * kG * (H - y_bottom);
+    std::cout << "[liquid] " << method_label() << " hydrostatic tank (H " << H
+              << " m, top particle " << top << " m), mean over [1.5, " << time
+              << "] s: max compression " << max_compression << ", interior max |rho - rho0|/rho0 "
+              << max_interior << ", bottom pressure " << p_bottom << " Pa vs rho0 g (H - y) "
+              << p_ref << " Pa (error " << (p_bottom - p_ref) / p_ref << "); " << clamp_record(dir)
+              << "\n";
+    if (const auto band = known_band("tank_compression"))
+      EXPECT_PRED_FORMAT2(in_band, max_compression, *band);
+    else
+      EXPECT_LE(max_compression, eta);
+    if (const auto band = known_band("tank_interior"))
+      EXPECT_PRED_FORMAT2(in_band, max_interior, *band);
+    else
+      EXPECT_LE(max_interior, eta);
+    if (const auto band = known_band("tank_bottom"))
+      EXPECT_PRED_FORMAT2(in_band, (p_bottom - p_ref) / p_ref, *band);
+    else
+      EXPECT_LT(std::abs(p_bottom - p_ref) / p_ref, 0.05);
+    // The walls are boundary particles outside the domain box: a fluid particle beyond a face
+    // has entered the wall.
+    const bool inside = x_lo >= c.domain.lo[0] && x_hi <= c.domain.hi[0] && y_lo >= c.domain.lo[1];
+    EXPECT_TRUE(inside) << "a fluid particle left the tank: x in [" << x_lo << ", " << x_hi
+                        << "], y >= " << y_lo;
+  });
   if (rank() == 0) std::filesystem::remove_all(dir);
   MPI_Barrier(MPI_COMM_WORLD);
 }

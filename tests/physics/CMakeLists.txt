@@ -54,10 +54,11 @@ set_tests_properties(test_sod_hybrid_np2 PROPERTIES
   LABELS "physics;known_failure" ENVIRONMENT "${HYBRIDSPH_MPI_ENV};HYBRIDSPH_KNOWN_FAILURE=1"
   PROCESSORS 2 TIMEOUT 600)
 
-# DFSPH: the dam-break surge front at the case's resolution takes several minutes on 2 ranks.
+# DFSPH: the dam-break surge front at the case's resolution (8 s on 2 ranks of the idle 2-core
+# machine, minutes under load).
 set_tests_properties(test_dfsph_np2 PROPERTIES
   ENVIRONMENT "${HYBRIDSPH_MPI_ENV};GTEST_FILTER=-DfsphTest.DamBreakSurgeFrontFull")
 add_test(NAME test_dfsph_full_np2 COMMAND ${HYBRIDSPH_MPIEXEC} -n 2 $<TARGET_FILE:test_dfsph>
                                           --gtest_filter=DfsphTest.DamBreakSurgeFrontFull)
 set_tests_properties(test_dfsph_full_np2 PROPERTIES
-  LABELS "physics;slow" ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 1800)
+  LABELS "physics;slow" ENVIRONMENT "${HYBRIDSPH_MPI_ENV}" PROCESSORS 2 TIMEOUT 600)

@@ -170,8 +170,6 @@ double interpolate(const std::vector<std::pair<double, double>>& rows, double T)
 
 void expect_surge_front(const std::vector<std::string>& overrides, const std::string& tag) {
   constexpr double kA = 1.0, kBound = 0.15;  // column width; issue 6's tolerance
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   std::vector<std::string> sets{"method.type=dfsph", "time.end=0.7", "output.interval=0.05"};
   sets.insert(sets.end(), overrides.begin(), overrides.end());
   const Case c = parse_case(std::string(HYBRIDSPH_SOURCE_DIR) + "/cases/dam_break_2d.yaml", sets);
@@ -182,39 +180,38 @@ void expect_surge_front(const std::vector<std::string>& overrides, const std::st
   const double wall0 = MPI_Wtime();
   ASSERT_EQ(run_case(MPI_COMM_WORLD, c, options), 0);
   const double wall = MPI_Wtime() - wall0;
-  if (rank == 0)
-    [&] {  // a lambda: a failed ASSERT leaves it, and rank 0 still meets the barrier
-      const auto reference = martin_moyce();
-      ASSERT_FALSE(reference.empty()) << "data/reference/dam_break_surge_front.csv not found";
-      const std::string json = read_text(dir / "summary.json");
-      std::cout << "[" << tag << "] " << json_number(json, "", "steps") << " steps, wall " << wall
-                << " s; density iterations mean "
-                << json_number(json, "dfsph_density_iterations", "mean") << " max "
-                << json_number(json, "dfsph_density_iterations", "max")
-                << "; average density error max " << json_number(json, "dfsph_density_error", "max")
-                << "\n";
-      int checked = 0;
-      double worst = 0.0;
-      for (int s = 0; s < snapshot_count(dir); ++s) {
-        const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
-        const double T = snap.time * std::sqrt(2.0 * kG / kA);
-        if (T < 1.0 || T > 3.0) continue;
-        const auto& x = snap.field("position");
-        double front = 0.0;
-        for (std::int64_t i = 0; i < snap.count; ++i)
-          if (x[3 * i + 1] < 0.05) front = std::max(front, x[3 * i]);
-        const double Z = front / kA, Z_ref = interpolate(reference, T);
-        const double rel = (Z - Z_ref) / Z_ref;
-        worst = std::max(worst, std::abs(rel));
-        std::cout << "  T " << T << ": Z " << Z << ", Martin & Moyce " << Z_ref << " (" << rel
-                  << ")\n";
-        EXPECT_LT(std::abs(rel), kBound) << "surge front at T = " << T;
-        ++checked;
-      }
-      std::cout << "  largest deviation " << worst << " over " << checked << " snapshots\n";
-      EXPECT_GE(checked, 8);  // T = 1.1 ... 2.9 every 0.05 s
-      std::filesystem::remove_all(dir);
-    }();
+  on_rank0([&] {  // a failed ASSERT leaves the lambda: rank 0 still meets the barrier
+    const auto reference = martin_moyce();
+    ASSERT_FALSE(reference.empty()) << "data/reference/dam_break_surge_front.csv not found";
+    const std::string json = read_text(dir / "summary.json");
+    std::cout << "[" << tag << "] " << json_number(json, "", "steps") << " steps, wall " << wall
+              << " s; density iterations mean "
+              << json_number(json, "dfsph_density_iterations", "mean") << " max "
+              << json_number(json, "dfsph_density_iterations", "max")
+              << "; average density error max " << json_number(json, "dfsph_density_error", "max")
+              << "\n";
+    int checked = 0;
+    double worst = 0.0;
+    for (int s = 0; s < snapshot_count(dir); ++s) {
+      const auto snap = read_snapshot(dir / snapshot_name(s), "fluid");
+      const double T = snap.time * std::sqrt(2.0 * kG / kA);
+      if (T < 1.0 || T > 3.0) continue;
+      const auto& x = snap.field("position");
+      double front = 0.0;
+      for (std::int64_t i = 0; i < snap.count; ++i)
+        if (x[3 * i + 1] < 0.05) front = std::max(front, x[3 * i]);
+      const double Z = front / kA, Z_ref = interpolate(reference, T);
+      const double rel = (Z - Z_ref) / Z_ref;
+      worst = std::max(worst, std::abs(rel));
+      std::cout << "  T " << T << ": Z " << Z << ", Martin & Moyce " << Z_ref << " (" << rel
+                << ")\n";
+      EXPECT_LT(std::abs(rel), kBound) << "surge front at T = " << T;
+      ++checked;
+    }
+    std::cout << "  largest deviation " << worst << " over " << checked << " snapshots\n";
+    EXPECT_GE(checked, 8);  // T = 1.1 ... 2.9 every 0.05 s
+    std::filesystem::remove_all(dir);
+  });
   MPI_Barrier(MPI_COMM_WORLD);
 }
 

@@ -5,14 +5,17 @@
 // other ranks wait in it until ctest's timeout (or meet rank 0's next, different collective).
 // Two ways out:
 //   on_rank0([&] { ... });   rank 0's checks in a function of their own: a failed ASSERT_*
-//                            returns from the lambda, and rank 0 goes on to the collective
-//                            after on_rank0 like every other rank;
+//                            (or an exception) returns from the lambda, and rank 0 goes on to
+//                            the collective after on_rank0 like every other rank;
 //   if (!all_ranks(ok)) return;   a check each rank makes on its own data, reduced: every rank
 //                            learns whether it held on every rank, and all go on (or return)
 //                            together.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <mpi.h>
+
+#include <exception>
 
 namespace hybridsph::testing {
 
@@ -22,10 +25,16 @@ inline int world_rank() {
   return r;
 }
 
-/// Runs `checks` on rank 0 only; a failed ASSERT_* in it returns from `checks`, not the test.
+/// Runs `checks` on rank 0 only; a failed ASSERT_* in it returns from `checks`, not the test,
+/// and an exception (a snapshot that cannot be read) is a failure that stops there too.
 template <class Checks>
 void on_rank0(Checks&& checks) {
-  if (world_rank() == 0) checks();
+  if (world_rank() != 0) return;
+  try {
+    checks();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "rank 0's checks threw: " << e.what();
+  }
 }
 
 /// Whether `ok` holds on every rank of MPI_COMM_WORLD (collective: every rank must call it).
