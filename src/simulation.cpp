@@ -13,6 +13,9 @@
 #include "hybridsph/report.hpp"
 #include "hybridsph/scene.hpp"
 #include "hybridsph/timers.hpp"
+#include "io/checkpoint_check.hpp"
+#include "io/collective.hpp"
+#include "io/run_folder.hpp"
 #include "methods/registry.hpp"
 #include "schedule.hpp"
 
@@ -273,10 +276,13 @@ class Simulation {
       particle_fields_ |= FieldSet{Field::Neighbours};
     state_.outputs = Schedule(c.output.interval, 0);
     state_.checkpoint_times = Schedule(c.output.checkpoint_interval, 1);
-    if (options_.restart.empty())
+    if (options_.restart.empty()) {
+      identity_.run_id = io::broadcast_string(comm_, rank_ == 0 ? io::new_run_id() : "");
+      identity_.case_hash = io::case_hash(case_yaml_, case_overrides_);
       set_up_domain();
-    else
+    } else {
       load_checkpoint(options_.restart);
+    }
   }
 
   int run() {
@@ -530,10 +536,12 @@ class Simulation {
     if (rank_ == 0) {
       std::error_code ec;
       std::string why;
+      bool ours = false;  // an earlier run's marker is there
       if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
         why = "it exists and is not a folder";
       } else if (fs::exists(dir, ec)) {
-        bool ours = fs::exists(dir / kRunMarker, ec), other = false, earlier = false;
+        ours = fs::exists(dir / kRunMarker, ec);
+        bool other = false, earlier = false;
         for (const auto& entry : fs::directory_iterator(dir, ec)) {
           const std::string name = entry.path().filename().string();
           if (name == kRunMarker) continue;
@@ -548,11 +556,15 @@ class Simulation {
             if (run_file(entry.path().filename().string())) fs::remove(entry.path(), ec);
       }
       if (why.empty()) {
+        // The marker is created exclusively: of two runs started into one folder, one claims
+        // it. --overwrite replaces the earlier run's claim.
+        ec.clear();
         fs::create_directories(dir, ec);
-        std::ofstream marker(dir / kRunMarker);
-        marker << "A hybridsph run's output folder: hybridsph --overwrite may delete the files "
-                  "a run writes here.\n";
-        if (!marker) why = "it cannot be written (" + ec.message() + ")";
+        if (ec) why = "it cannot be created (" + ec.message() + ")";
+        if (why.empty() && ours && options_.overwrite) fs::remove(dir / kRunMarker, ec);
+        if (why.empty()) why = io::claim_folder(dir / kRunMarker, identity_);
+        if (ours && !options_.overwrite && why.rfind("another run", 0) == 0)
+          why += "; --overwrite replaces it";
       }
       std::snprintf(refusal, sizeof refusal, "%s", why.c_str());
     }
@@ -706,6 +718,10 @@ class Simulation {
     info.attributes.push_back(
         {"checkpoint.case_overrides", nlohmann::json(case_overrides_).dump()});
     info.attributes.push_back({"checkpoint.state", state.dump()});
+    info.attributes.push_back({"checkpoint.run_id", identity_.run_id});
+    info.attributes.push_back({"checkpoint.case_hash", identity_.case_hash});
+    info.attributes.push_back(
+        {"checkpoint.digests", io::checkpoint_digests(comm_, groups, info.attributes)});
     const std::filesystem::path file = write_checkpoint(comm_, options_.output_dir, info, groups);
     if (rank_ == 0 && index >= 2) {
       std::error_code ec;
@@ -718,11 +734,36 @@ class Simulation {
   /// checkpoint's particles (the first migrate() sends each to its owner on this rank count),
   /// and every piece of loop and phase state save_checkpoint() wrote. Errors: CaseError
   /// ("--restart"), alike on every rank.
+  /// The run identity a checkpoint carries (one written before identities: no id), checked
+  /// against the case it stores.
+  template <class Refuse>
+  void restore_identity(const CheckpointData& data, const Refuse& refuse) {
+    auto text = [&](const char* key) {
+      const auto it = data.attributes.find(key);
+      return it != data.attributes.end() && std::holds_alternative<std::string>(it->second)
+                 ? std::get<std::string>(it->second)
+                 : std::string();
+    };
+    identity_.run_id = text("checkpoint.run_id");
+    identity_.case_hash = io::case_hash(case_yaml_, case_overrides_);
+    const std::string stored = text("checkpoint.case_hash");
+    if (!stored.empty() && stored != identity_.case_hash)
+      throw refuse("its case differs from the case hash it stores (the file is damaged)");
+  }
+
   void load_checkpoint(const std::filesystem::path& file) {
-    const CheckpointData data = read_checkpoint(comm_, file);
     auto refuse = [&](const std::string& why) {
       return CaseError("--restart", 0, "error: --restart " + file.string() + ": " + why);
     };
+    // A checkpoint that cannot be read, or is not whole, is refused before the folder changes.
+    CheckpointData data;
+    try {
+      data = read_checkpoint(comm_, file);
+    } catch (const CollectiveError& e) {
+      throw refuse(std::string("it cannot be read (the file is damaged?): ") + e.what());
+    }
+    if (const std::string damage = io::checkpoint_damage(comm_, data); !damage.empty())
+      throw refuse(damage + "; restart from the checkpoint before it");
     auto text = [&](const char* key) {
       const auto it = data.attributes.find(key);
       if (it == data.attributes.end() || !std::holds_alternative<std::string>(it->second))
@@ -736,6 +777,7 @@ class Simulation {
     LoopState& st = state_;
     try {
       case_overrides_ = json_texts(nlohmann::json::parse(text("checkpoint.case_overrides")));
+      restore_identity(data, refuse);
       const nlohmann::json state = nlohmann::json::parse(text("checkpoint.state"));
       st.time = exact(state.at("time"));
       st.step = json_int(state.at("step"));
@@ -889,17 +931,34 @@ class Simulation {
   /// A restart continues in its checkpoint's folder, which a run must own (kRunMarker): the
   /// files the interrupted run wrote after the checkpoint (later snapshots and checkpoints,
   /// summary.json, .tmp files) are removed first. Collective, like prepare_output_dir().
+  /// Why a restart cannot continue in `dir` (empty: it can): not a run's folder, another run's
+  /// (the marker's id is not the checkpoint's), or not writable.
+  std::string restart_folder_refusal(const std::filesystem::path& dir) const {
+    std::error_code ec;
+    if (!std::filesystem::exists(dir / kRunMarker, ec))
+      return dir.string() + " is not a hybridsph run's output folder (no " + kRunMarker + ")";
+    const io::RunIdentity owner = io::read_marker(dir / kRunMarker);
+    if (owner.run_id != identity_.run_id)
+      return fmt::format(
+          "the checkpoint belongs to run {} but the folder {} to run {}: a checkpoint restarts "
+          "only in its own run's folder",
+          identity_.run_id.empty() ? "(none)" : identity_.run_id, dir.string(),
+          owner.run_id.empty() ? "(none)" : owner.run_id);
+    if (const std::string why = io::unwritable(dir); !why.empty())
+      return "its folder " + dir.string() + " cannot be written (" + why + ")";
+    return {};
+  }
+
   void prepare_restart_dir() {
     namespace fs = std::filesystem;
     const fs::path dir = options_.output_dir;
     char refusal[512] = {0};
     if (rank_ == 0) {
       std::error_code ec;
-      if (!fs::exists(dir / kRunMarker, ec)) {
+      const std::string why = restart_folder_refusal(dir);
+      if (!why.empty()) {
         std::snprintf(refusal, sizeof refusal, "%s",
-                      ("error: --restart: " + dir.string() +
-                       " is not a hybridsph run's output folder (no " + kRunMarker + ")")
-                          .c_str());
+                      ("error: --restart " + options_.restart.string() + ": " + why).c_str());
       } else {
         auto index_after = [](const std::string& name, const std::string& prefix) {
           if (name.rfind(prefix, 0) != 0 || name.size() < prefix.size() + 5) return -1;
@@ -1864,6 +1923,7 @@ class Simulation {
   double job_start_time_ = 0.0;              ///< and its time
   std::string case_yaml_;                    ///< the case as given: stored in checkpoints
   std::vector<std::string> case_overrides_;  ///< its --set overrides
+  io::RunIdentity identity_;  ///< the run's id and case hash: in the marker and checkpoints
 };
 
 }  // namespace

@@ -106,7 +106,13 @@ const std::vector<double>* CheckpointGroup::field(const std::string& wanted) con
 
 std::map<std::string, SnapshotAttribute::Value> read_checkpoint_attributes(const fs::path& file) {
   const std::string name = file.string();
-  if (!fs::is_regular_file(file)) throw std::runtime_error(name + ": no such file");
+  std::error_code ec;
+  if (fs::is_directory(file, ec))
+    throw std::runtime_error(name +
+                             ": a folder, not a checkpoint (restart from a "
+                             "checkpoint_NNNNN.h5 in it)");
+  if (!fs::exists(file, ec)) throw std::runtime_error(name + ": no such file");
+  if (!fs::is_regular_file(file, ec)) throw std::runtime_error(name + ": not a regular file");
   // A file that is not HDF5 is an input error, not HDF5's stack of messages.
   if (H5Fis_hdf5(name.c_str()) <= 0) throw std::runtime_error(name + ": not an HDF5 file");
   H5E_auto2_t func = nullptr;
@@ -147,6 +153,11 @@ CheckpointData read_checkpoint(MPI_Comm comm, const fs::path& file) {
   }
   agree_read(comm, error);
   const std::string name = file.string();
+  // A damaged file is reported once, as the error thrown below, not as HDF5's error stacks.
+  H5E_auto2_t func = nullptr;
+  void* client = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &func, &client);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   try {
     Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "creating the file access list of " + name);
     check(H5Pset_fapl_mpio(fapl.get(), comm, MPI_INFO_NULL), "selecting MPI-IO for " + name);
@@ -189,6 +200,7 @@ CheckpointData read_checkpoint(MPI_Comm comm, const fs::path& file) {
   } catch (const std::exception& e) {
     error = e.what();
   }
+  H5Eset_auto2(H5E_DEFAULT, func, client);
   agree_read(comm, error);
   return out;
 }

@@ -6,6 +6,24 @@ Scenarios (each asserts the exit status, the message, and what the folder holds 
     validation (exit 2, one message naming the key, no folder written); the schedule once spun
     forever after the first snapshot. An interval below the step but above that bound runs to
     time.max_steps, warned once, a snapshot every step.
+  * damaged_*: a checkpoint with 4 KiB of 0xff in its middle, flipped bytes in a dataset, a NaN
+    in fluid/position_at_build, a negative mass, duplicate ids (and a negative mass in a
+    checkpoint without checksums, as an older one) is refused by --restart: exit 2, one message,
+    the folder untouched (same files, sizes, times); the checkpoint before it still restarts.
+  * foreign_checkpoint: run B's checkpoint copied into run A's folder is refused by --restart
+    (exit 2, the message names both runs' ids, A's folder untouched); the marker and every
+    checkpoint carry the run id and the case hash.
+  * folder_race: two runs started together into one new folder: one runs, the other is refused
+    (exit 2), and every snapshot in the folder is the winner's.
+  * restart_read_only: a restart whose folder is read-only (a tmpfs remounted read-only; root
+    only, else "skip") is refused before computing: exit 2, one message, no HDF5 diagnostics.
+  * restart_folder_path: --restart given a folder says it is a folder, not "no such file".
+  * case_not_regular: /dev/zero as the case file is refused at once (exit 2), as is a case file
+    above 16 MiB.
+  * messages: --set fluid[0].pressure against an initial: hydrostatic from --set names the
+    --set (not "line -1"); a fresh run into a read-only folder gives the system's reason (not
+    "Success"); more ranks than cell layers is one line without the usage text;
+    walls.repulsion_range takes (0, 2]; --output '' is refused.
 Every run has its own short timeout: a hang fails the check instead of the suite.
 
 Usage: check_survival.py --binary PATH --case good.yaml [--ranks N] [-- MPIEXEC [ARGS...]]
@@ -13,7 +31,9 @@ Standard library only.
 """
 
 import argparse
+import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -111,6 +131,283 @@ def check_tiny_intervals(c):
     c.record("short_interval_every_step", problems, proc)
 
 
+def folder_state(folder):
+    """Every file's name, size and modification time: what 'untouched' compares."""
+    state = {}
+    for name in sorted(os.listdir(folder)):
+        st = os.stat(os.path.join(folder, name))
+        state[name] = (st.st_size, st.st_mtime_ns)
+    return state
+
+
+def h5py_python():
+    """An interpreter that imports h5py (this one, or the system's), or None."""
+    for exe in (sys.executable, "/usr/bin/python3"):
+        if exe and subprocess.run([exe, "-c", "import h5py, numpy"],
+                                  capture_output=True).returncode == 0:
+            return exe
+    return None
+
+
+# Damages, by name: a small program run by an interpreter with h5py on the file argv[1].
+DAMAGES = {
+    "ff_block": None,  # 4 KiB of 0xff in the middle of the file (no h5py needed)
+    "flipped_bytes": """
+import h5py, sys
+with h5py.File(sys.argv[1], "r") as f:
+    offset = f["fluid/velocity"].id.get_offset()
+with open(sys.argv[1], "r+b") as f:
+    f.seek(offset + 8 * 5 + 2)
+    byte = f.read(1)[0]
+    f.seek(offset + 8 * 5 + 2)
+    f.write(bytes([byte ^ 0x24]))
+""",
+    "nan_position_at_build": """
+import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    d = f["fluid/position_at_build"]; d[3, 1] = float("nan")
+""",
+    "negative_mass": """
+import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    d = f["fluid/mass"]; d[2] = -d[2]
+""",
+    "duplicate_ids": """
+import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    d = f["fluid/id"]; d[1] = d[0]
+""",
+    "negative_mass_no_checksums": """
+import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    d = f["fluid/mass"]; d[2] = -d[2]
+    del f.attrs["checkpoint.digests"]
+""",
+}
+DAMAGE_MESSAGES = {"negative_mass_no_checksums": "not positive"}
+
+
+def check_damaged_checkpoints(c):
+    base = c.fresh("damage_base")
+    proc = c.run(c.case, "--quiet", "--output", base, "--set", "output.checkpoint_interval=0.004",
+                 ranks=1)
+    checkpoints = sorted(f for f in os.listdir(base) if f.startswith("checkpoint_")) \
+        if os.path.isdir(base) else []
+    if proc.returncode != 0 or len(checkpoints) != 2:
+        c.record("damaged_setup", [f"expected two checkpoints, found {checkpoints}"], proc)
+        return
+    python = h5py_python()
+    for name, program in DAMAGES.items():
+        if program is not None and python is None:
+            print(f"skip  damaged_{name} (no Python with h5py)")
+            continue
+        folder = c.fresh("damaged_" + name)
+        shutil.copytree(base, folder)
+        target = os.path.join(folder, checkpoints[1])
+        problems = []
+        if program is None:
+            size = os.path.getsize(target)
+            with open(target, "r+b") as f:
+                f.seek(size // 2)
+                f.write(b"\xff" * 4096)
+        else:
+            done = subprocess.run([python, "-c", program, target], capture_output=True, text=True)
+            if done.returncode != 0:
+                c.record("damaged_" + name, ["damaging failed: " + done.stderr])
+                continue
+        before = folder_state(folder)
+        proc = c.run("--restart", target, "--quiet", timeout=30)
+        refused(proc, EXIT_BAD_INPUT, DAMAGE_MESSAGES.get(name, f"--restart {target}"), problems)
+        if folder_state(folder) != before:
+            problems.append("the folder changed")
+        c.record("damaged_" + name, problems, proc)
+    # The checkpoint before the damaged one still restarts (in the last damaged folder).
+    proc = c.run("--restart", os.path.join(folder, checkpoints[0]), "--quiet", timeout=60)
+    problems = [] if proc.returncode == 0 else [f"exit status {proc.returncode}, expected 0"]
+    c.record("damaged_previous_checkpoint_restarts", problems, proc)
+
+
+def marker_identity(folder):
+    ident = {}
+    with open(os.path.join(folder, ".hybridsph-run"), encoding="utf-8") as f:
+        for line in f:
+            key, _, value = line.strip().partition(": ")
+            if key in ("run", "case"):
+                ident[key] = value
+    return ident
+
+
+def check_foreign_checkpoint(c):
+    a, b = c.fresh("run_a"), c.fresh("run_b")
+    proc_a = c.run(c.case, "--quiet", "--output", a, "--set", "output.interval=0.001",
+                   "--set", "output.checkpoint_interval=0.004", ranks=1)
+    proc_b = c.run(c.case, "--quiet", "--output", b, "--set", "resolution.dx=0.04",
+                   "--set", "output.checkpoint_interval=0.004", ranks=1)
+    problems = []
+    if proc_a.returncode != 0 or proc_b.returncode != 0:
+        c.record("foreign_checkpoint", [f"runs A, B: exit {proc_a.returncode}, "
+                                        f"{proc_b.returncode}: {proc_a.stderr}{proc_b.stderr}"])
+        return
+    ida, idb = marker_identity(a), marker_identity(b)
+    if len(ida.get("run", "")) != 16 or ida.get("run") == idb.get("run") or \
+            ida.get("case") == idb.get("case"):
+        problems.append(f"markers' identities: A {ida}, B {idb}")
+    copied = os.path.join(a, "checkpoint_00007.h5")
+    shutil.copy(os.path.join(b, "checkpoint_00001.h5"), copied)
+    before = folder_state(a)
+    proc = c.run("--restart", copied, "--quiet", timeout=30)
+    refused(proc, EXIT_BAD_INPUT, "belongs to run " + idb.get("run", "?"), problems)
+    if folder_state(a) != before:
+        problems.append("run A's folder changed")
+    c.record("foreign_checkpoint", problems, proc)
+
+
+def check_folder_race(c):
+    out = c.fresh("race")
+    cmd = [c.binary, c.case, "--quiet", "--output", out, "--set", "output.interval=0.001"]
+    env = dict(os.environ, **MPI_ENV)
+    procs = [subprocess.Popen(cmd + ["--set", f"resolution.dx={dx}"], env=env, cwd=c.scratch,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for dx in ("0.05", "0.04")]
+    results = []
+    for p in procs:
+        try:
+            results.append((p.returncode if p.wait(timeout=60) is not None else None,
+                            p.communicate()[1]))
+        except subprocess.TimeoutExpired:
+            p.kill()
+            results.append((None, "hung"))
+    problems = []
+    statuses = sorted(r[0] for r in results if r[0] is not None)
+    if statuses != [0, EXIT_BAD_INPUT]:
+        problems.append(f"exit statuses {[r[0] for r in results]}, expected one 0 and one 2")
+    else:
+        loser = next(r[1] for r in results if r[0] == EXIT_BAD_INPUT)
+        if loser.count("error: ") != 1 or f"--output {out}" not in loser:
+            problems.append(f"the refused run's message: {loser!r}")
+        # Every snapshot the winner's: the series lists each once, with one particle count.
+        with open(os.path.join(out, "series.xmf"), encoding="utf-8") as f:
+            series = f.read()
+        counts = set(re.findall(r'NumberOfElements="(\d+)"', series))
+        snapshots = [f for f in os.listdir(out) if f.startswith("snapshot_") and f.endswith(".h5")]
+        if len(counts) != 1 or len(snapshots) != 11:
+            problems.append(f"series.xmf element counts {counts}, snapshots {len(snapshots)}")
+    c.record("folder_race", problems)
+    for p in procs:
+        p.stdout.close()
+        p.stderr.close()
+
+
+def check_restart_read_only(c):
+    mnt = os.path.join(c.scratch, "ro")
+    os.makedirs(mnt, exist_ok=True)
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=8m", "tmpfs", mnt],
+                             capture_output=True, text=True)
+    if mounted.returncode != 0:
+        print(f"skip  restart_read_only (cannot mount a tmpfs: {mounted.stderr.strip()})")
+        return
+    try:
+        out = os.path.join(mnt, "run")
+        proc = c.run(c.case, "--quiet", "--output", out, "--set",
+                     "output.checkpoint_interval=0.004", ranks=1)
+        problems = []
+        if proc.returncode != 0:
+            c.record("restart_read_only", ["setup run failed"], proc)
+            return
+        before = folder_state(out)
+        remount = subprocess.run(["mount", "-o", "remount,ro", mnt], capture_output=True,
+                                 text=True)
+        if remount.returncode != 0:
+            print(f"skip  restart_read_only (cannot remount read-only: {remount.stderr.strip()})")
+            return
+        proc = c.run("--restart", os.path.join(out, "checkpoint_00000.h5"), "--quiet",
+                     timeout=30)
+        refused(proc, EXIT_BAD_INPUT, "cannot be written", problems)
+        if "HDF5" in proc.stderr:
+            problems.append("HDF5 diagnostics on stderr")
+        if folder_state(out) != before:
+            problems.append("the folder changed")
+        c.record("restart_read_only", problems, proc)
+        proc = c.run(c.case, "--quiet", "--output", os.path.join(mnt, "fresh"), ranks=1)
+        problems = []
+        refused(proc, EXIT_BAD_INPUT, "Read-only file system", problems)
+        if "(Success)" in proc.stderr:
+            problems.append("the reason given is 'Success'")
+        c.record("fresh_read_only_reason", problems, proc)
+    finally:
+        subprocess.run(["umount", "-l", mnt], capture_output=True)
+
+
+def check_paths(c):
+    out = c.fresh("restart_dir")
+    os.makedirs(out)
+    proc = c.run("--restart", out, ranks=1, timeout=30)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "a folder, not a checkpoint", problems)
+    c.record("restart_folder_path", problems, proc)
+
+    out = c.fresh("dev_zero")
+    proc = c.run("/dev/zero", "--quiet", "--output", out, ranks=1, timeout=20)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "not a regular file", problems)
+    if os.path.exists(out):
+        problems.append(f"{out} was created")
+    c.record("case_not_regular", problems, proc)
+
+    big = os.path.join(c.scratch, "big.yaml")
+    with open(c.case, encoding="utf-8") as f:
+        text = f.read()
+    with open(big, "w", encoding="utf-8") as f:
+        f.write(text + "#" * (17 << 20) + "\n")
+    proc = c.run(big, "--validate", ranks=1, timeout=20)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "MiB a case file may hold", problems)
+    c.record("case_too_large", problems, proc)
+    os.remove(big)
+
+
+def check_messages(c):
+    plain = os.path.join(c.scratch, "plain.yaml")
+    with open(c.case, encoding="utf-8") as f:
+        text = f.read()
+    with open(plain, "w", encoding="utf-8") as f:
+        f.write(text.replace("method:\n  type: hybrid\n  eps: 0.6\n", "method: {type: wcsph}\n"))
+    proc = c.run(plain, "--validate", "--set", "fluid[0].initial=hydrostatic", "--set",
+                 "fluid[0].pressure=5", ranks=1, timeout=20)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "as well as initial: hydrostatic (--set fluid[0].initial)",
+            problems)
+    if "line -1" in proc.stderr:
+        problems.append("'line -1' in the message")
+    c.record("message_hydrostatic_set", problems, proc)
+
+    out = c.fresh("layers")
+    proc = c.run(c.case, "--quiet", "--output", out, "--set", "resolution.dx=0.25",
+                 ranks=5, timeout=60)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "cell layers", problems)
+    if "Usage" in proc.stderr or "--help" in proc.stderr:
+        problems.append("the usage text follows the message")
+    c.record("message_layers_no_usage", problems, proc)
+
+    for value, ok in (("0", False), ("2", True), ("1e-3", True), ("2.5", False)):
+        proc = c.run(c.case, "--validate", "--set", f"walls.repulsion_range={value}", ranks=1,
+                     timeout=20)
+        problems = []
+        if ok and proc.returncode != 0:
+            problems.append(f"exit status {proc.returncode}, expected 0")
+        if not ok:
+            refused(proc, EXIT_BAD_INPUT, "expected a number in (0, 2]", problems)
+        c.record(f"repulsion_range_{value}", problems, proc)
+
+    proc = c.run(c.case, "--quiet", "--output", "", ranks=1, timeout=20)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "--output needs a folder", problems)
+    if os.path.exists(os.path.join(c.scratch, "out")):
+        problems.append("out/ was created")
+    c.record("output_empty", problems, proc)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--binary", required=True)
@@ -123,6 +420,12 @@ def main():
     c = Checker(args, scratch)
     try:
         check_tiny_intervals(c)
+        check_damaged_checkpoints(c)
+        check_foreign_checkpoint(c)
+        check_folder_race(c)
+        check_restart_read_only(c)
+        check_paths(c)
+        check_messages(c)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     print(f"{len(c.passed)} passed, {len(c.failed)} failed")
