@@ -219,6 +219,11 @@ geometry::ShapePtr read_shape_item(const Value& v, int dim) {
   return read_shape(m, v, dim, "shape", nullptr, nullptr, nullptr);
 }
 
+/// Where an entry was given, for a message about another one: "line N" or "--set KEY".
+std::string given_at(const Value& x) {
+  return x.line() > 0 ? "line " + std::to_string(x.line()) : "--set " + x.path();
+}
+
 geometry::ShapePtr read_shape(const Map& m, const Value& self, int dim, const std::string& what,
                               std::optional<Value>* primary, std::optional<BoxEntry>* box_entry,
                               std::string* kind_out) {
@@ -227,7 +232,7 @@ geometry::ShapePtr read_shape(const Map& m, const Value& self, int dim, const st
   for (const auto& k : kShapeKeys)
     if (auto x = m.get(k)) {
       if (first)
-        x->fail("a second shape (" + kind + " given on line " + std::to_string(first->line()) + ")",
+        x->fail("a second shape (" + kind + " given on " + given_at(*first) + ")",
                 "one shape per " + what + " (combine shapes with minus and intersect)");
       first = x;
       kind = k;
@@ -411,8 +416,7 @@ void read_fluid(const Value& v, Case& c) {
     geometry::ShapePtr shape = read_shape(m, b, dim, "block", &primary, &box, &kind);
     const auto file = m.get("file");
     if (file && shape)
-      file->fail("a file as well as a shape (" + kind + " given on line " +
-                     std::to_string(primary->line()) + ")",
+      file->fail("a file as well as a shape (" + kind + " given on " + given_at(*primary) + ")",
                  "either a shape or a file per block");
     if (!file && !shape)
       m.need("box", "a map {lo: [...], hi: [...]}, another shape (" +
@@ -431,11 +435,10 @@ void read_fluid(const Value& v, Case& c) {
           x->fail("a hydrostatic start for method type " + c.method.type + " (a gas)",
                   "initial: uniform with a pressure (a hydrostatic start is for liquids)");
         if (auto p = m.get("pressure"))
-          p->fail(
-              "a pressure as well as initial: hydrostatic (line " + std::to_string(x->line()) + ")",
-              "either a pressure or initial: hydrostatic");
+          p->fail("a pressure as well as initial: hydrostatic (" + given_at(*x) + ")",
+                  "either a pressure or initial: hydrostatic");
         if (auto p = m.get("mass"))
-          p->fail("a mass as well as initial: hydrostatic (line " + std::to_string(x->line()) +
+          p->fail("a mass as well as initial: hydrostatic (" + given_at(*x) +
                       "): the start sets each particle's mass from its density",
                   "either a mass or initial: hydrostatic");
         if (!c.effects.gravity)
@@ -585,7 +588,7 @@ void read_walls(const Value& v, Case& c) {
   if (auto x = m.get("layers"))
     c.walls.layers = static_cast<int>(x->integer(1, 1000, "an integer >= 1"));
   if (auto x = m.get("repulsion_range"))
-    c.walls.repulsion_range = x->number(between(0, false, 2, true));
+    c.walls.repulsion_range = x->number(between(0, true, 2, false));
   if (auto x = m.get("repulsion_strength")) c.walls.repulsion_strength = x->number(at_least(0));
 }
 
@@ -798,6 +801,9 @@ Case parse_case_text(const std::string& yaml, const std::string& source,
   }
 }
 
+/// The largest case file read (16 MiB; docs/case-file.md).
+constexpr std::uintmax_t kMaxCaseFileBytes = 16u << 20;
+
 Case parse_case(const std::string& path, const std::vector<std::string>& overrides) {
   auto unreadable = [&](const std::string& why) {
     throw CaseError("", 0,
@@ -808,12 +814,24 @@ Case parse_case(const std::string& path, const std::vector<std::string>& overrid
   auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) unreadable("no such file");
   if (std::filesystem::is_directory(status)) unreadable("it is a directory");
+  // A device or a pipe (/dev/zero) could be read without end: only regular files, and at most
+  // kMaxCaseFileBytes of them (a case file is a few kB; the particles of a large scene come
+  // from HDF5 files it names).
+  if (!std::filesystem::is_regular_file(status))
+    unreadable("it is not a regular file (a device, a pipe or a socket)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) unreadable(ec.message());
+  if (size > kMaxCaseFileBytes)
+    unreadable("it holds " + std::to_string(size) + " bytes, more than the " +
+               std::to_string(kMaxCaseFileBytes >> 20) + " MiB a case file may hold");
   std::ifstream in(path, std::ios::binary);
   if (!in) unreadable(std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text(kMaxCaseFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) unreadable(std::strerror(errno));
-  return parse_case_text(text.str(), path, overrides);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxCaseFileBytes) unreadable("it grew past the size limit while read");
+  return parse_case_text(text, path, overrides);
 }
 
 }  // namespace hybridsph

@@ -199,6 +199,8 @@ Args parse_args(int argc, char** argv) {
           "--checkpoint-every-wall '{}': expected a number of seconds > 0", every_wall));
   }
   a.output = unmarked(a.output);
+  if (app.count("--output") > 0 && a.output.empty())
+    throw std::invalid_argument("--output needs a folder, got ''");
   a.restart = unmarked(a.restart);
   for (auto& o : a.overrides) o = unmarked(o);
   for (const auto& o : a.overrides)
@@ -219,6 +221,11 @@ Args parse_args(int argc, char** argv) {
     throw std::invalid_argument("no case file given");
   return a;
 }
+
+/// A bad command line (parse_args()): said with the usage text.
+struct UsageError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 void print_resolved(const hybridsph::Case& c, int ranks, double memory_bound) {
   const auto r = hybridsph::resolve(c);
@@ -251,7 +258,13 @@ int main(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   int status = 0;
   try {
-    const Args args = parse_args(argc, argv);
+    const Args args = [&] {
+      try {
+        return parse_args(argc, argv);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
+    }();
     if (args.help || args.version) {
       if (rank == 0) fmt::print("{}", args.help ? kUsage : kVersion);
     } else {
@@ -292,9 +305,13 @@ int main(int argc, char** argv) {
   } catch (const hybridsph::CaseError& e) {
     if (rank == 0) fmt::print(stderr, "{}\n", e.what());
     status = 2;
-  } catch (const std::invalid_argument& e) {
-    // Command-line errors and set-up errors that every rank detects alike.
+  } catch (const UsageError& e) {
     if (rank == 0) fmt::print(stderr, "error: {}\n{}", e.what(), kUsage);
+    status = 2;
+  } catch (const std::invalid_argument& e) {
+    // Set-up errors that every rank detects alike (e.g. more ranks than cell layers): the
+    // command line was fine, so no usage text.
+    if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
     status = 2;
   } catch (const hybridsph::CollectiveError& e) {
     // Thrown alike on every rank (e.g. a snapshot that cannot be written): said once.
