@@ -26,10 +26,10 @@ add_executable(unit_tests ${UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/unit_main.
 target_link_libraries(unit_tests PRIVATE hybridsph_core hybridsph_oracles hybridsph_warnings
                                          GTest::gtest)
 target_compile_definitions(unit_tests PRIVATE HYBRIDSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# (TIMEOUT before ENVIRONMENT: gtest_discover_tests reads PROPERTIES as name-value pairs, and the
-# environment's list is split there; only its first entry reaches the discovered tests)
-gtest_discover_tests(unit_tests PROPERTIES LABELS unit TIMEOUT 600 ENVIRONMENT "${HYBRIDSPH_MPI_ENV}"
-                     DISCOVERY_TIMEOUT 30)
+# The unit tests are serial: MPI_Init makes a singleton, which needs none of mpiexec's settings
+# (HYBRIDSPH_MPI_ENV is for the MPI tests; as a gtest_discover_tests property its list would be
+# split, and only its first entry would reach the discovered tests).
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit TIMEOUT 600 DISCOVERY_TIMEOUT 30)
 
 # MPI tests: tests/mpi/test_NAME.cpp becomes one binary run on 1, 2 and 3 ranks (the rank
 # independence test also on 4 and 8). Label: mpi.
