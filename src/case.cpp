@@ -699,7 +699,9 @@ Case read_case(const YAML::Node& root, Reader& reader) {
                                                           {"quintic", KernelKind::Quintic},
                                                           {"wendland_c2", KernelKind::WendlandC2}});
     c.kernel.support = c.kernel.kind == KernelKind::Quintic ? 3.0 : 2.0;
-    if (auto s = km.get("support")) c.kernel.support = s->number(above(1));
+    // At most 10 dx: about 300 neighbours in 2D, 4,200 in 3D (the lattice of a support radius
+    // is enumerated to count them; a wider one would not fit the memory estimate).
+    if (auto s = km.get("support")) c.kernel.support = s->number(between(1, true, 10, false));
   }
   {  // The cell grid (edge >= the support radius) must stay countable.
     double cells = 1;

@@ -36,7 +36,8 @@ constexpr const char* kUsage =
     "  --validate          checks the case and prints what it resolves to, without running\n"
     "  --overwrite         replaces an earlier run's output in DIR (refused without it)\n"
     "  --max-memory GB     refuses a scene estimated above GB per rank (default: the node's\n"
-    "                      memory shared by its ranks)\n"
+    "                      memory shared by its ranks); given, a rank whose peak resident set\n"
+    "                      passes it stops the run after a checkpoint (exit status 5)\n"
     "  --checkpoint-every-wall SECONDS\n"
     "                      writes DIR/checkpoint_NNNNN.h5 every SECONDS of wall time (the\n"
     "                      case's output.checkpoint_interval: every so much simulated time;\n"
@@ -60,7 +61,8 @@ constexpr const char* kUsage =
     "Exit status: 0 success, 1 run-time failure, 2 bad command line, case file or output\n"
     "folder, 3 the watchdog stopped the run (it diverged, or fluid left the domain under\n"
     "escape: stop; summary.json says why), 4 stopped\n"
-    "by SIGTERM or SIGUSR1 after writing a checkpoint (hybridsph --restart continues it).\n"
+    "by SIGTERM or SIGUSR1 after writing a checkpoint (hybridsph --restart continues it), 5\n"
+    "stopped over --max-memory after writing a checkpoint.\n"
     "Under mpirun, which exits 1 on SIGTERM whatever the ranks return, DIR/summary.json's\n"
     "\"status\": \"interrupted\" says that the run stopped at a checkpoint.\n";
 
@@ -244,10 +246,9 @@ void print_resolved(const hybridsph::Case& c, int ranks, double memory_bound) {
   else
     fmt::print("  dt: fixed {:.4g} s, {:.0f} steps to t = {:.4g} s\n", r.dt, c.time.end / r.dt,
                c.time.end);
-  const double particles = static_cast<double>(r.n_fluid + r.n_wall);
+  const auto memory = hybridsph::estimate_memory(c, ranks);
   fmt::print("  memory: about {:.3g} MB per rank on {} rank{} (bound {:.3g} GB per rank)\n",
-             particles * hybridsph::kBytesPerParticle / ranks / 1e6, ranks, ranks > 1 ? "s" : "",
-             memory_bound / 1e9);
+             memory.per_rank / 1e6, ranks, ranks > 1 ? "s" : "", memory_bound / 1e9);
 }
 
 }  // namespace

@@ -447,6 +447,22 @@ double estimate_particles(const Case& c) {
   return n;
 }
 
+MemoryEstimate estimate_memory(const Case& c, int ranks) {
+  MemoryEstimate m;
+  m.particles = estimate_particles(c);
+  const double neighbours = lattice_neighbours(c.dimension, fluid_lattice(c), c.kernel.support);
+  m.per_particle = kBytesPerParticle + kBytesPerNeighbour * std::max(0.0, neighbours - 32.0);
+  // The grid's cells are at least a support radius wide; it spans the walls and a support
+  // radius beyond them.
+  const double edge = c.kernel.support * c.dx;
+  const double margin = (c.walls.any() ? wall_layers(c) * c.dx : 0.0) + edge;
+  m.cells = 1;
+  for (int k = 0; k < c.dimension; ++k)
+    m.cells *= std::max(1.0, std::ceil((c.domain.hi[k] - c.domain.lo[k] + 2 * margin) / edge));
+  m.per_rank = m.particles * m.per_particle / ranks + m.cells * kBytesPerCell;
+  return m;
+}
+
 std::vector<std::string> resolved_warnings(const Case& c, const Resolved& r) {
   std::vector<std::string> out;
   if (!r.cfl && r.cfl_dt > 0 && r.dt > r.cfl_dt) {

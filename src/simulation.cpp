@@ -126,7 +126,20 @@ void allreduce_sum_max(MPI_Comm comm, std::vector<double>& sums, std::vector<dou
 }
 
 /// What the ranks agree on each step about checkpoints (reduced with MAX: any rank's request).
-enum CheckpointRequest : int { kNoRequest = 0, kWallClockDue = 1, kStopSignal = 2 };
+/// A signal outranks the memory bound: its run ends "interrupted", which a job resubmits.
+enum CheckpointRequest : int {
+  kNoRequest = 0,
+  kWallClockDue = 1,
+  kMemoryOver = 2,
+  kStopSignal = 3
+};
+
+/// This process's peak resident set so far [bytes].
+double peak_resident_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return 1024.0 * static_cast<double>(usage.ru_maxrss);  // kB on Linux
+}
 
 /// Conserved quantities and errors of the current state, reduced over ranks. `flag(i)` is the
 /// watchdog's per-particle check: a positive key for a local fluid particle in trouble (the
@@ -390,6 +403,9 @@ class Simulation {
         if (options_.signal_at_step == st.step && rank_ == 0) std::raise(SIGUSR1);
         if (g_stop_signal != 0)
           request = kStopSignal;
+        else if (options_.max_memory_per_rank > 0 &&
+                 peak_resident_bytes() > options_.max_memory_per_rank)
+          request = kMemoryOver;
         else if (options_.checkpoint_every_wall > 0 &&
                  MPI_Wtime() - last_checkpoint_wall >= options_.checkpoint_every_wall)
           request = kWallClockDue;
@@ -476,7 +492,8 @@ class Simulation {
         interval_due = true;
         st.checkpoint_times.pass(st.time, eps_t);
       }
-      if (request == kStopSignal || (!ends && (interval_due || request == kWallClockDue))) {
+      const bool stops = request == kStopSignal || request == kMemoryOver;
+      if (stops || (!ends && (interval_due || request == kWallClockDue))) {
         std::filesystem::path file;
         timers_.time(t_out, [&] {
           neighbours_.release_pairs();  // as for a snapshot
@@ -497,6 +514,21 @@ class Simulation {
                          status_reason_.c_str(), file.string().c_str());
           break;
         }
+        if (request == kMemoryOver) {
+          double peak = peak_resident_bytes();
+          MPI_Allreduce(MPI_IN_PLACE, &peak, 1, MPI_DOUBLE, MPI_MAX, comm_);
+          status_ = "memory";
+          status_reason_ = fmt::format(
+              "peak resident set {:.3g} GB on a rank, above --max-memory {:.3g} GB, at step {}, "
+              "t = {:.6g} s: checkpoint {} written",
+              peak / 1e9, options_.max_memory_per_rank / 1e9, st.step, st.time, file.string());
+          if (rank_ == 0)
+            std::fprintf(stderr,
+                         "error: the run stopped: %s; continue on more ranks or with a larger "
+                         "--max-memory: hybridsph --restart %s\n",
+                         status_reason_.c_str(), file.string().c_str());
+          break;
+        }
       }
     }
     MPI_Pcontrol(0);
@@ -508,6 +540,7 @@ class Simulation {
     write_summary(comm_, options_.output_dir / "summary.json", report);
     if (rank_ == 0 && options_.progress) print_report(stdout, report);
     if (status_ == "interrupted") return kExitInterrupted;
+    if (status_ == "memory") return kExitMemory;
     return status_ == "completed" ? 0 : kExitDiverged;
   }
 
@@ -1944,15 +1977,15 @@ double memory_bound_per_rank(MPI_Comm comm, const RunOptions& options) {
 }
 
 void check_memory(const Case& c, int ranks, double bound) {
-  const double particles = estimate_particles(c);
-  const double per_rank = particles * kBytesPerParticle / ranks;
-  if (per_rank <= bound) return;
-  char buf[300];
+  const MemoryEstimate m = estimate_memory(c, ranks);
+  if (m.per_rank <= bound) return;
+  char buf[400];
   std::snprintf(buf, sizeof buf,
-                "the scene holds about %.3g particles (fluid and wall): about %.3g GB per rank on "
-                "%d rank%s (%.0f bytes per particle), above the bound of %.3g GB per rank",
-                particles, per_rank / 1e9, ranks, ranks > 1 ? "s" : "", kBytesPerParticle,
-                bound / 1e9);
+                "the scene holds about %.3g particles (fluid and wall) and a grid of %.3g cells: "
+                "about %.3g GB per rank on %d rank%s (%.0f bytes per particle, %.0f per cell on "
+                "every rank), above the bound of %.3g GB per rank",
+                m.particles, m.cells, m.per_rank / 1e9, ranks, ranks > 1 ? "s" : "", m.per_particle,
+                kBytesPerCell, bound / 1e9);
   throw c.error("resolution.dx", buf,
                 "a scene that fits: a larger dx, more ranks or --max-memory GB per rank");
 }

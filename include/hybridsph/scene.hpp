@@ -71,6 +71,26 @@ double estimate_particles(const Case& c);
 /// the memory check of a run (--max-memory).
 inline constexpr double kBytesPerParticle = 1000.0;
 
+/// Memory per neighbour of a particle beyond the 32 of the measurement above: 8.1 B measured
+/// (2D, 40,000 particles, support 2 against 10 dx: 304 neighbours), doubled.
+inline constexpr double kBytesPerNeighbour = 16.0;
+
+/// Memory per cell of the cell grid, on every rank whatever the rank count (the grid and its
+/// per-cell arrays span the domain): measured 18 B on 1 rank and 34 B on 2 and 3 (2D, 9 and
+/// 16 million cells, 100 particles), rounded up.
+inline constexpr double kBytesPerCell = 40.0;
+
+/// The estimate behind the memory check: the particles (kBytesPerParticle, plus
+/// kBytesPerNeighbour for neighbours beyond 32), shared by the ranks, and the cell grid
+/// (kBytesPerCell), on every rank. Cheap for any size: nothing is generated.
+struct MemoryEstimate {
+  double particles = 0;  ///< fluid and wall (estimate_particles())
+  double cells = 0;      ///< of the grid over the domain and its walls
+  double per_particle = kBytesPerParticle;
+  double per_rank = 0;  ///< bytes
+};
+MemoryEstimate estimate_memory(const Case& c, int ranks);
+
 /// Warnings about resolved numbers (a fixed dt above the CFL step), formatted like the parser's.
 std::vector<std::string> resolved_warnings(const Case& c, const Resolved& r);
 

@@ -55,6 +55,10 @@ inline constexpr int kExitDiverged = 3;
 /// (summary.json with "status": "interrupted" names it).
 inline constexpr int kExitInterrupted = 4;
 
+/// The exit status of a run whose peak resident set passed --max-memory on some rank: it wrote
+/// a checkpoint and stopped (summary.json "status": "memory").
+inline constexpr int kExitMemory = 5;
+
 /// The case stored in a checkpoint (its YAML text and --set overrides, parsed again), and the
 /// overrides in `overrides` if not null. Every rank may call it (serial read). Throws
 /// CaseError ("--restart") for a file that is not a checkpoint.

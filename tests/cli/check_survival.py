@@ -24,6 +24,11 @@ Scenarios (each asserts the exit status, the message, and what the folder holds 
     --set (not "line -1"); a fresh run into a read-only folder gives the system's reason (not
     "Success"); more ranks than cell layers is one line without the usage text;
     walls.repulsion_range takes (0, 2]; --output '' is refused.
+  * memory_*: the estimate counts the cell grid (a 1000 x 1000 domain holding 100 particles is
+    refused under --max-memory 1, by --validate and by a run, which writes nothing); a
+    kernel.support of 1e4 or 1e6 is refused at once (exit 2) instead of bad_alloc or a hang.
+    --max-memory is enforced while running: a run whose peak resident set passes it (0.01 GB:
+    any process) writes a checkpoint and stops with exit 5, summary.json "status": "memory".
 Every run has its own short timeout: a hang fails the check instead of the suite.
 
 Usage: check_survival.py --binary PATH --case good.yaml [--ranks N] [-- MPIEXEC [ARGS...]]
@@ -408,6 +413,43 @@ def check_messages(c):
     c.record("output_empty", problems, proc)
 
 
+def check_memory(c):
+    big = ["--set", "domain.hi=[1000,1000]", "--set", "walls.sides=[]", "--max-memory", "1"]
+    proc = c.run(c.case, "--validate", *big, ranks=1, timeout=20)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "cells", problems)
+    c.record("memory_grid_validate", problems, proc)
+    out = c.fresh("memory_grid")
+    proc = c.run(c.case, "--quiet", "--output", out, *big, timeout=20)
+    problems = []
+    refused(proc, EXIT_BAD_INPUT, "cells", problems)
+    if os.path.exists(out):
+        problems.append(f"{out} was created")
+    c.record("memory_grid_run", problems, proc)
+    out = c.fresh("memory_peak")
+    proc = c.run(c.case, "--quiet", "--output", out, "--max-memory", "0.01", timeout=30)
+    problems = []
+    refused(proc, 5, "above --max-memory", problems)
+    checkpoints = [f for f in os.listdir(out) if f.startswith("checkpoint_")] \
+        if os.path.isdir(out) else []
+    if len(checkpoints) != 1:
+        problems.append(f"expected one checkpoint, found {checkpoints}")
+    try:
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+            status = json.load(f).get("status")
+    except (OSError, ValueError) as e:
+        status = str(e)
+    if status != "memory":
+        problems.append(f"summary.json status {status!r}, expected 'memory'")
+    c.record("memory_peak_enforced", problems, proc)
+    for support in ("1e4", "1e6"):
+        proc = c.run(c.case, "--validate", "--set", f"kernel.support={support}", ranks=1,
+                     timeout=20)
+        problems = []
+        refused(proc, EXIT_BAD_INPUT, "kernel.support", problems)
+        c.record(f"memory_support_{support}", problems, proc)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--binary", required=True)
@@ -426,6 +468,7 @@ def main():
         check_restart_read_only(c)
         check_paths(c)
         check_messages(c)
+        check_memory(c)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     print(f"{len(c.passed)} passed, {len(c.failed)} failed")
