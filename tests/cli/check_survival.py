@@ -29,6 +29,10 @@ Scenarios (each asserts the exit status, the message, and what the folder holds 
     kernel.support of 1e4 or 1e6 is refused at once (exit 2) instead of bad_alloc or a hang.
     --max-memory is enforced while running: a run whose peak resident set passes it (0.01 GB:
     any process) writes a checkpoint and stops with exit 5, summary.json "status": "memory".
+  * long_step_sigterm: SIGTERM to Open MPI's mpirun during a PCISPH step of about 3.5 s
+    (min_iterations 8000, 2 ranks): with --mca odls_base_sigkill_timeout 8 the ranks finish the
+    step and checkpoint (summary.json "interrupted"); by default mpirun kills them 2 s after
+    forwarding the signal and the checkpoint is lost. Skipped under another MPI.
 Every run has its own short timeout: a hang fails the check instead of the suite.
 
 Usage: check_survival.py --binary PATH --case good.yaml [--ranks N] [-- MPIEXEC [ARGS...]]
@@ -40,9 +44,11 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 MPI_ENV = {
     "OMPI_ALLOW_RUN_AS_ROOT": "1",
@@ -450,6 +456,51 @@ def check_memory(c):
         c.record(f"memory_support_{support}", problems, proc)
 
 
+def check_long_step_sigterm(c):
+    version = subprocess.run(c.mpiexec[:1] + ["--version"], capture_output=True, text=True)
+    if not any(word in version.stdout + version.stderr for word in ("Open MPI", "OpenRTE")):
+        print("skip  long_step_sigterm (not Open MPI's mpirun)")
+        return
+    case = os.path.join(c.scratch, "long_step.yaml")
+    with open(c.case, encoding="utf-8") as f:
+        text = f.read()
+    with open(case, "w", encoding="utf-8") as f:
+        f.write(text.replace("method:\n  type: hybrid\n  eps: 0.6\n",
+                             "method: {type: pcisph, min_iterations: 8000, max_iterations: 8000}\n"))
+    out = c.fresh("long_step")
+    cmd = c.mpiexec + ["--mca", "odls_base_sigkill_timeout", "8", "-n", "2", c.binary, case,
+                       "--quiet", "--output", out, "--set", "resolution.dx=0.01",
+                       "--set", "time.end=100"]
+    proc = subprocess.Popen(cmd, env=dict(os.environ, **MPI_ENV), cwd=c.scratch,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    problems = []
+    deadline = time.time() + 60
+    while not os.path.exists(os.path.join(out, "snapshot_00000.h5")) and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)  # into the next step
+    proc.send_signal(signal.SIGTERM)
+    try:
+        _, err = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        problems.append("hung after SIGTERM")
+    checkpoints = [f for f in os.listdir(out) if f.startswith("checkpoint_")] \
+        if os.path.isdir(out) else []
+    try:
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+            summary = json.load(f)
+    except (OSError, ValueError):
+        summary = {}
+    if len(checkpoints) != 1 or summary.get("status") != "interrupted":
+        problems.append(f"checkpoints {checkpoints}, summary status {summary.get('status')!r}: "
+                        f"expected one checkpoint and 'interrupted'; stderr {err[-400:]!r}")
+    elif summary.get("steps"):
+        # Informational: the step is what makes the default 2 s too short.
+        print(f"      {summary['wall_seconds'] / (summary['steps'] + 1):.1f} s per step")
+    c.record("long_step_sigterm", problems)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--binary", required=True)
@@ -469,6 +520,7 @@ def main():
         check_paths(c)
         check_messages(c)
         check_memory(c)
+        check_long_step_sigterm(c)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     print(f"{len(c.passed)} passed, {len(c.failed)} failed")
