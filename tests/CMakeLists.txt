@@ -20,6 +20,14 @@ add_test(NAME solver_without_oracles
                  $<TARGET_FILE:hybridsph_core> $<TARGET_FILE:hybridsph>)
 set_tests_properties(solver_without_oracles PROPERTIES LABELS unit TIMEOUT 60)
 
+# The repository is self-contained: nothing it builds, tests or runs reads the project brief's
+# folder beside it (reference data lives in data/reference). The pattern's [e] keeps this file
+# from matching itself.
+add_test(NAME repository_self_contained
+         COMMAND sh -c "! grep -rnE '[.][.]/shar[e]d|/work/shar[e]d' src include tests scripts cases CMakeLists.txt CMakePresets.json"
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(repository_self_contained PROPERTIES LABELS unit TIMEOUT 60)
+
 # Serial unit tests: one binary, every test discovered by ctest. Label: unit.
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/unit_main.cpp)
