@@ -29,7 +29,7 @@ Scenarios (each asserts the exit status, the message, and what the folder holds 
     kernel.support of 1e4 or 1e6 is refused at once (exit 2) instead of bad_alloc or a hang.
     --max-memory is enforced while running: a run whose peak resident set passes it (0.01 GB:
     any process) writes a checkpoint and stops with exit 5, summary.json "status": "memory".
-  * long_step_sigterm: SIGTERM to Open MPI's mpirun during a PCISPH step of about 3.5 s
+  * long_step_sigterm: SIGTERM to Open MPI's mpirun during a PCISPH step of 2-4 s
     (min_iterations 8000, 2 ranks): with --mca odls_base_sigkill_timeout 8 the ranks finish the
     step and checkpoint (summary.json "interrupted"); by default mpirun kills them 2 s after
     forwarding the signal and the checkpoint is lost. Skipped under another MPI.
@@ -72,13 +72,18 @@ class Checker:
         ranks = self.ranks if ranks is None else ranks
         cmd = ([self.binary] if ranks == 1 else self.mpiexec + ["-n", str(ranks), self.binary])
         cmd += [str(w) for w in words]
+        # Its own session: a hung run is killed with every process it started (the ranks too).
+        child = subprocess.Popen(cmd, env=dict(os.environ, **MPI_ENV), cwd=self.scratch,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                 start_new_session=True)
         try:
-            proc = subprocess.run(cmd, env=dict(os.environ, **MPI_ENV), capture_output=True,
-                                  text=True, timeout=timeout, cwd=self.scratch)
-        except subprocess.TimeoutExpired as e:
-            proc = subprocess.CompletedProcess(cmd, None, e.stdout or "", e.stderr or "")
-            if isinstance(proc.stdout, bytes):
-                proc.stdout, proc.stderr = proc.stdout.decode(), proc.stderr.decode()
+            out, err = child.communicate(timeout=timeout)
+            status = child.returncode
+        except subprocess.TimeoutExpired:
+            os.killpg(child.pid, signal.SIGKILL)
+            out, err = child.communicate()
+            status = None
+        proc = subprocess.CompletedProcess(cmd, status, out, err)
         proc.cmd = " ".join(cmd)
         return proc
 
@@ -118,7 +123,7 @@ def check_tiny_intervals(c):
                        ("output.interval", "1e-20"), ("output.checkpoint_interval", "1e-300")):
         out = c.fresh("tiny")
         proc = c.run(c.case, "--quiet", "--output", out, "--set", f"{key}={value}",
-                     "--set", "time.max_steps=5", timeout=30)
+                     "--set", "time.max_steps=5", ranks=1, timeout=20)
         problems = []
         refused(proc, EXIT_BAD_INPUT, f"--set {key}", problems)
         if os.path.exists(out):
@@ -279,7 +284,7 @@ def check_folder_race(c):
     env = dict(os.environ, **MPI_ENV)
     procs = [subprocess.Popen(cmd + ["--set", f"resolution.dx={dx}"], env=env, cwd=c.scratch,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-             for dx in ("0.05", "0.04")]
+             for dx in ("0.05", "0.0495")]
     results = []
     for p in procs:
         try:
@@ -326,6 +331,7 @@ def check_restart_read_only(c):
             c.record("restart_read_only", ["setup run failed"], proc)
             return
         before = folder_state(out)
+        os.makedirs(os.path.join(mnt, "fresh"))  # an empty folder a fresh run cannot write
         remount = subprocess.run(["mount", "-o", "remount,ro", mnt], capture_output=True,
                                  text=True)
         if remount.returncode != 0:
@@ -426,7 +432,7 @@ def check_memory(c):
     refused(proc, EXIT_BAD_INPUT, "cells", problems)
     c.record("memory_grid_validate", problems, proc)
     out = c.fresh("memory_grid")
-    proc = c.run(c.case, "--quiet", "--output", out, *big, timeout=20)
+    proc = c.run(c.case, "--quiet", "--output", out, *big, ranks=1, timeout=20)
     problems = []
     refused(proc, EXIT_BAD_INPUT, "cells", problems)
     if os.path.exists(out):
@@ -469,7 +475,7 @@ def check_long_step_sigterm(c):
                              "method: {type: pcisph, min_iterations: 8000, max_iterations: 8000}\n"))
     out = c.fresh("long_step")
     cmd = c.mpiexec + ["--mca", "odls_base_sigkill_timeout", "8", "-n", "2", c.binary, case,
-                       "--quiet", "--output", out, "--set", "resolution.dx=0.01",
+                       "--quiet", "--output", out, "--set", "resolution.dx=0.008",
                        "--set", "time.end=100"]
     proc = subprocess.Popen(cmd, env=dict(os.environ, **MPI_ENV), cwd=c.scratch,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
