@@ -35,6 +35,8 @@ import subprocess
 import sys
 import tempfile
 
+from tally import Tally  # tests/cli/tally.py, beside this file
+
 MPI_ENV = {
     "OMPI_ALLOW_RUN_AS_ROOT": "1",
     "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
@@ -44,11 +46,12 @@ TIMEOUT = 300
 EXIT_BAD_INPUT, EXIT_DIVERGED = 2, 3
 
 
-class Checker:
+class Checker(Tally):
     def __init__(self, mpiexec, ranks, binary, cases, scratch):
+        super().__init__()
         self.mpiexec, self.ranks, self.binary = mpiexec, ranks, binary
         self.cases, self.scratch = cases, scratch
-        self.failed, self.passed, self.skipped = [], [], []
+        self.skipped = []
 
     def run(self, case, out, *extra, timeout=TIMEOUT):
         cmd = self.mpiexec + ["-n", str(self.ranks), self.binary, case, "--quiet"]
@@ -59,19 +62,6 @@ class Checker:
                               text=True, timeout=timeout, cwd=self.scratch)
         proc.cmd = " ".join(cmd)
         return proc
-
-    def record(self, name, problems, proc=None):
-        if problems:
-            if proc is not None:
-                problems.append("command: " + proc.cmd)
-                problems.append(f"exit status {proc.returncode}")
-                problems.append("stderr:\n" + proc.stderr.rstrip())
-            self.failed.append(name)
-        else:
-            self.passed.append(name)
-        print(f"{'FAIL' if problems else 'ok  '}  {name}", flush=True)
-        for p in problems:
-            print("      " + p.replace("\n", "\n      "))
 
 
 def one_error(proc, prefix, problems):
@@ -258,9 +248,7 @@ def main():
         shutil.rmtree(scratch, ignore_errors=True)
     for s in c.skipped:
         print(f"skip  {s}")
-    total = len(c.passed) + len(c.failed)
-    print(f"{len(c.passed)} passed, {len(c.failed)} failed")
-    return 1 if c.failed else 0
+    return c.summary()
 
 
 if __name__ == "__main__":

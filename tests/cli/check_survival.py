@@ -50,6 +50,8 @@ import sys
 import tempfile
 import time
 
+from tally import Tally  # tests/cli/tally.py, beside this file
+
 MPI_ENV = {
     "OMPI_ALLOW_RUN_AS_ROOT": "1",
     "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
@@ -59,12 +61,12 @@ TIMEOUT = 60
 EXIT_BAD_INPUT = 2
 
 
-class Checker:
+class Checker(Tally):
     def __init__(self, args, scratch):
+        super().__init__()
         self.mpiexec = args.mpiexec or ["mpiexec", "--oversubscribe"]
         self.ranks, self.binary, self.case = args.ranks, os.path.abspath(args.binary), args.case
         self.scratch = scratch
-        self.failed, self.passed = [], []
 
     def run(self, *words, ranks=None, timeout=TIMEOUT):
         """The binary on `ranks` ranks (1: without mpiexec) with these words; a run still going
@@ -91,19 +93,6 @@ class Checker:
         out = os.path.join(self.scratch, name)
         shutil.rmtree(out, ignore_errors=True)
         return out
-
-    def record(self, name, problems, proc=None):
-        if problems:
-            if proc is not None:
-                problems.append("command: " + proc.cmd)
-                problems.append(f"exit status {proc.returncode}")
-                problems.append("stderr:\n" + proc.stderr.rstrip())
-            self.failed.append(name)
-        else:
-            self.passed.append(name)
-        print(f"{'FAIL' if problems else 'ok  '}  {name}", flush=True)
-        for p in problems:
-            print("      " + p.replace("\n", "\n      "))
 
 
 def refused(proc, status, needle, problems):
@@ -529,8 +518,7 @@ def main():
         check_long_step_sigterm(c)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
-    print(f"{len(c.passed)} passed, {len(c.failed)} failed")
-    return 1 if c.failed else 0
+    return c.summary()
 
 
 if __name__ == "__main__":
