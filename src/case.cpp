@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -22,7 +23,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 namespace hybridsph {
 namespace {
@@ -828,11 +828,14 @@ Case parse_case(const std::string& path, const std::vector<std::string>& overrid
                std::to_string(kMaxCaseFileBytes >> 20) + " MiB a case file may hold");
   std::ifstream in(path, std::ios::binary);
   if (!in) unreadable(std::strerror(errno));
-  std::string text(kMaxCaseFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  // Read in chunks, not into a buffer of the limit's size: a case file is a few kB.
+  std::string text;
+  std::array<char, 1 << 16> chunk;
+  while (in.read(chunk.data(), chunk.size()), in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxCaseFileBytes) unreadable("it grew past the size limit while read");
+  }
   if (in.bad()) unreadable(std::strerror(errno));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxCaseFileBytes) unreadable("it grew past the size limit while read");
   return parse_case_text(text, path, overrides);
 }
 

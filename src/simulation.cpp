@@ -763,27 +763,21 @@ class Simulation {
     return file;
   }
 
-  /// Sets the run up from a checkpoint (collective): the domain, this rank's block of the
-  /// checkpoint's particles (the first migrate() sends each to its owner on this rank count),
-  /// and every piece of loop and phase state save_checkpoint() wrote. Errors: CaseError
-  /// ("--restart"), alike on every rank.
   /// The run identity a checkpoint carries (one written before identities: no id), checked
   /// against the case it stores.
   template <class Refuse>
   void restore_identity(const CheckpointData& data, const Refuse& refuse) {
-    auto text = [&](const char* key) {
-      const auto it = data.attributes.find(key);
-      return it != data.attributes.end() && std::holds_alternative<std::string>(it->second)
-                 ? std::get<std::string>(it->second)
-                 : std::string();
-    };
-    identity_.run_id = text("checkpoint.run_id");
+    identity_.run_id = text_attribute(data.attributes, "checkpoint.run_id");
     identity_.case_hash = io::case_hash(case_yaml_, case_overrides_);
-    const std::string stored = text("checkpoint.case_hash");
+    const std::string stored = text_attribute(data.attributes, "checkpoint.case_hash");
     if (!stored.empty() && stored != identity_.case_hash)
       throw refuse("its case differs from the case hash it stores (the file is damaged)");
   }
 
+  /// Sets the run up from a checkpoint (collective): the domain, this rank's block of the
+  /// checkpoint's particles (the first migrate() sends each to its owner on this rank count),
+  /// and every piece of loop and phase state save_checkpoint() wrote. Errors: CaseError
+  /// ("--restart"), alike on every rank.
   void load_checkpoint(const std::filesystem::path& file) {
     auto refuse = [&](const std::string& why) {
       return CaseError("--restart", 0, "error: --restart " + file.string() + ": " + why);
@@ -961,9 +955,6 @@ class Simulation {
     }
   }
 
-  /// A restart continues in its checkpoint's folder, which a run must own (kRunMarker): the
-  /// files the interrupted run wrote after the checkpoint (later snapshots and checkpoints,
-  /// summary.json, .tmp files) are removed first. Collective, like prepare_output_dir().
   /// Why a restart cannot continue in `dir` (empty: it can): not a run's folder, another run's
   /// (the marker's id is not the checkpoint's), or not writable.
   std::string restart_folder_refusal(const std::filesystem::path& dir) const {
@@ -982,6 +973,9 @@ class Simulation {
     return {};
   }
 
+  /// A restart continues in its checkpoint's folder, which a run must own (kRunMarker): the
+  /// files the interrupted run wrote after the checkpoint (later snapshots and checkpoints,
+  /// summary.json, .tmp files) are removed first. Collective, like prepare_output_dir().
   void prepare_restart_dir() {
     namespace fs = std::filesystem;
     const fs::path dir = options_.output_dir;

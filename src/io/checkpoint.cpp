@@ -21,6 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using io::check;
 using io::Hid;
+using io::QuietHdf5;
 
 std::string link_name(hid_t group, hsize_t index, const std::string& where) {
   const ssize_t length =
@@ -115,20 +116,13 @@ std::map<std::string, SnapshotAttribute::Value> read_checkpoint_attributes(const
   if (!fs::is_regular_file(file, ec)) throw std::runtime_error(name + ": not a regular file");
   // A file that is not HDF5 is an input error, not HDF5's stack of messages.
   if (H5Fis_hdf5(name.c_str()) <= 0) throw std::runtime_error(name + ": not an HDF5 file");
-  H5E_auto2_t func = nullptr;
-  void* data = nullptr;
-  H5Eget_auto2(H5E_DEFAULT, &func, &data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::map<std::string, SnapshotAttribute::Value> out;
-  try {
+  {
+    const QuietHdf5 quiet;
     Hid handle(H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + name);
     for (auto& attribute : io::read_attributes(handle.get(), name))
       out.emplace(std::move(attribute.name), std::move(attribute.value));
-  } catch (...) {
-    H5Eset_auto2(H5E_DEFAULT, func, data);
-    throw;
   }
-  H5Eset_auto2(H5E_DEFAULT, func, data);
   const auto version = out.find("checkpoint.version");
   if (version == out.end())
     throw std::runtime_error(name +
@@ -153,12 +147,9 @@ CheckpointData read_checkpoint(MPI_Comm comm, const fs::path& file) {
   }
   agree_read(comm, error);
   const std::string name = file.string();
-  // A damaged file is reported once, as the error thrown below, not as HDF5's error stacks.
-  H5E_auto2_t func = nullptr;
-  void* client = nullptr;
-  H5Eget_auto2(H5E_DEFAULT, &func, &client);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   try {
+    // A damaged file is reported once, as the error agreed below, not as HDF5's error stacks.
+    const QuietHdf5 quiet;
     Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "creating the file access list of " + name);
     check(H5Pset_fapl_mpio(fapl.get(), comm, MPI_INFO_NULL), "selecting MPI-IO for " + name);
     Hid handle(H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, "opening " + name);
@@ -181,6 +172,7 @@ CheckpointData read_checkpoint(MPI_Comm comm, const fs::path& file) {
       }
       const std::int64_t begin = g.global_count * rank / size;
       const std::int64_t count = g.global_count * (rank + 1) / size - begin;
+      g.first_row = begin;
       int ncomp = 1;
       g.id = read_block<std::int64_t>(group.get(), "id", H5T_NATIVE_INT64, begin, count,
                                       g.global_count, ncomp, dxpl.get(), where);
@@ -200,7 +192,6 @@ CheckpointData read_checkpoint(MPI_Comm comm, const fs::path& file) {
   } catch (const std::exception& e) {
     error = e.what();
   }
-  H5Eset_auto2(H5E_DEFAULT, func, client);
   agree_read(comm, error);
   return out;
 }

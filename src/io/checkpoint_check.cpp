@@ -1,6 +1,9 @@
 // Checkpoint digests and value checks (checkpoint_check.hpp).
 #include "checkpoint_check.hpp"
 
+#include "collective.hpp"
+#include "fnv.hpp"
+
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
@@ -12,13 +15,6 @@
 
 namespace hybridsph::io {
 namespace {
-
-/// FNV-1a over bytes, continuing from `h`.
-std::uint64_t fnv(const void* bytes, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ULL) {
-  const auto* p = static_cast<const unsigned char*>(bytes);
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ULL;
-  return h;
-}
 
 /// splitmix64's finaliser: spreads a row's hash over all bits before rows are summed.
 std::uint64_t mix(std::uint64_t z) {
@@ -55,12 +51,9 @@ std::uint64_t field_digest(const std::vector<std::int64_t>& ids, const std::vect
 }
 
 std::uint64_t attributes_digest(const std::map<std::string, SnapshotAttribute::Value>& all) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+  std::uint64_t h = kFnvOffset;
   for (const auto& name : kDigestedAttributes) {
-    const auto it = all.find(name);
-    const std::string text = it != all.end() && std::holds_alternative<std::string>(it->second)
-                                 ? std::get<std::string>(it->second)
-                                 : std::string();
+    const std::string text = text_attribute(all, name);
     h = fnv(name.data(), name.size() + 1, h);  // with its terminator: names stay apart
     h = fnv(text.data(), text.size(), h);
     h = fnv("", 1, h);
@@ -72,17 +65,11 @@ std::string hex(std::uint64_t x) {
   return fmt::format("{:016x}", x);
 }
 
-/// Whether any rank says yes.
-bool any(MPI_Comm comm, bool mine) {
-  int local = mine ? 1 : 0, global = 0;
-  MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MAX, comm);
-  return global != 0;
-}
-
-/// This rank's first problem with a group's values (empty: none): ids that are not the rows
-/// begin, begin + 1, ... (a checkpoint's rows are in id order), values not finite, masses and
-/// densities not positive.
-std::string value_problem(const CheckpointGroup& g, std::int64_t begin) {
+/// This rank's first problem with a group's values (empty: none): ids that are not its rows
+/// (a checkpoint's rows are in id order), values not finite, masses and densities not
+/// positive.
+std::string value_problem(const CheckpointGroup& g) {
+  const std::int64_t begin = g.first_row;
   for (std::size_t i = 0; i < g.id.size(); ++i)
     if (g.id[i] != begin + static_cast<std::int64_t>(i))
       return fmt::format("its {} ids are not 0..{} in order (row {} holds id {})", g.name,
@@ -118,9 +105,6 @@ std::string checkpoint_digests(MPI_Comm comm, const std::vector<SnapshotGroup>& 
 }
 
 std::string checkpoint_damage(MPI_Comm comm, const CheckpointData& data) {
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
   const auto stored = data.attributes.find("checkpoint.digests");
   if (stored != data.attributes.end()) {
     nlohmann::json digests;
@@ -143,21 +127,8 @@ std::string checkpoint_damage(MPI_Comm comm, const CheckpointData& data) {
                              g.names[f]);
     }
   }
-  for (const auto& g : data.groups) {
-    const std::int64_t begin = g.global_count * rank / size;  // read_checkpoint's blocks
-    const std::string problem = value_problem(g, begin);
-    if (!any(comm, !problem.empty())) continue;
-    // The lowest rank with a problem speaks.
-    const int mine = problem.empty() ? size : rank;
-    int first = size;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
-    std::string text = rank == first ? problem : std::string();
-    int length = static_cast<int>(text.size());
-    MPI_Bcast(&length, 1, MPI_INT, first, comm);
-    text.resize(static_cast<std::size_t>(length));
-    MPI_Bcast(text.data(), length, MPI_CHAR, first, comm);
-    return text;
-  }
+  for (const auto& g : data.groups)  // the lowest rank with a problem speaks
+    if (std::string problem = first_error(comm, value_problem(g)); !problem.empty()) return problem;
   return {};
 }
 

@@ -33,6 +33,19 @@ void agree(MPI_Comm comm, const std::string& error) {
           : fmt::format("write_snapshot: rank {}: {}", me, error));
 }
 
+std::string first_error(MPI_Comm comm, const std::string& error) {
+  const int mine = error.empty() ? INT_MAX : comm_rank(comm);
+  int first = INT_MAX;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+  if (first == INT_MAX) return {};
+  std::string text = comm_rank(comm) == first ? error : std::string();
+  int length = static_cast<int>(text.size());
+  MPI_Bcast(&length, 1, MPI_INT, first, comm);
+  text.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(text.data(), length, MPI_CHAR, first, comm);
+  return text;
+}
+
 void broadcast_error(MPI_Comm comm, std::string error) {
   error = broadcast_string(comm, std::move(error));
   if (!error.empty()) throw CollectiveError("write_snapshot: " + error);

@@ -16,6 +16,10 @@ int comm_size(MPI_Comm comm);
 /// naming the lowest such rank.
 void agree(MPI_Comm comm, const std::string& error);
 
+/// Collective: the `error` of the lowest rank whose `error` is not empty, on every rank (empty
+/// when none has one).
+std::string first_error(MPI_Comm comm, const std::string& error);
+
 /// Collective: rank 0's `error` (empty on success) thrown on every rank.
 void broadcast_error(MPI_Comm comm, std::string error);
 

@@ -1,6 +1,8 @@
 // Run identity and the folder's claim (run_folder.hpp).
 #include "run_folder.hpp"
 
+#include "fnv.hpp"
+
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -18,11 +20,6 @@ namespace {
 constexpr const char* kMarkerText =
     "A hybridsph run's output folder: hybridsph --overwrite may delete the files a run writes "
     "here.\n";
-
-std::uint64_t fnv(const std::string& bytes, std::uint64_t h) {
-  for (const unsigned char ch : bytes) h = (h ^ ch) * 0x100000001b3ULL;
-  return h;
-}
 
 /// Writes all of `text` to `fd`; false on an error (errno set).
 bool write_all(int fd, const std::string& text) {
@@ -45,8 +42,12 @@ std::string new_run_id() {
 }
 
 std::string case_hash(const std::string& yaml, const std::vector<std::string>& overrides) {
-  std::uint64_t h = fnv(yaml, 0xcbf29ce484222325ULL);
-  for (const auto& o : overrides) h = fnv(o + '\n', fnv(std::string(1, '\0'), h));
+  std::uint64_t h = fnv(yaml.data(), yaml.size());
+  for (const auto& o : overrides) {
+    h = fnv("", 1, h);  // a NUL before each override
+    const std::string line = o + '\n';
+    h = fnv(line.data(), line.size(), h);
+  }
   return fmt::format("{:016x}", h);
 }
 

@@ -40,6 +40,7 @@ std::filesystem::path write_checkpoint(MPI_Comm comm, const std::filesystem::pat
 struct CheckpointGroup {
   std::string name;
   std::int64_t global_count = 0;
+  std::int64_t first_row = 0;  ///< the global row of this rank's first (rows are in id order)
   std::vector<std::int64_t> id;
   std::vector<std::string> names;           ///< datasets other than id and rank
   std::vector<int> ncomp;                   ///< parallel to names
@@ -51,6 +52,14 @@ struct CheckpointData {
   std::map<std::string, SnapshotAttribute::Value> attributes;  ///< every root attribute
   std::vector<CheckpointGroup> groups;                         ///< fluid, then wall if any
 };
+
+/// The text attribute `name` of `attributes`; empty if it is missing or not a text.
+inline std::string text_attribute(const std::map<std::string, SnapshotAttribute::Value>& attributes,
+                                  const std::string& name) {
+  const auto it = attributes.find(name);
+  const auto* text = it != attributes.end() ? std::get_if<std::string>(&it->second) : nullptr;
+  return text ? *text : std::string();
+}
 
 /// The root attributes only (serial, any rank): what main() needs to rebuild the case.
 /// Throws std::runtime_error when the file is missing or is not a checkpoint of this format.
